@@ -1,0 +1,6 @@
+file(GLOB POLYDEM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${POLYDEM_BENCHES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE polydem benchmark::benchmark)
+endforeach()

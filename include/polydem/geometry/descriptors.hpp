@@ -1,0 +1,52 @@
+#pragma once
+// Shape descriptors of a convex particle, as a geotechnical lab reports them.
+#include <string>
+
+#include "polydem/geometry/convex_shape.hpp"
+
+namespace polydem {
+
+/// Long >= intermediate >= short side of a small-volume bounding box [m].
+/// The box is the smallest among boxes with one face flush with a face of the
+/// particle (rotating calipers on that face's projection) and the principal-axis
+/// box; for convex polyhedra this is the minimal box or a close upper bound.
+struct BoxDimensions {
+  double long_dim = 0, intermediate_dim = 0, short_dim = 0;
+  Mat3 axes = Mat3::Identity();  ///< columns: long, intermediate, short directions
+};
+BoxDimensions bounding_box_dimensions(const ConvexShape& shape);
+
+/// Side [m] of the smallest square aperture the particle passes through in some
+/// orientation: min over passage directions u and in-plane rotations of the
+/// larger width of the particle's projection along u. Found by sampling
+/// `directions` passage directions and refining the best locally; relative
+/// accuracy ~1e-4 (an upper bound on the true minimum).
+double sieve_size(const ConvexShape& shape, int directions = 200);
+
+/// Zingg's classes from p = I/L and q = S/I with the 2/3 thresholds.
+enum class ZinggClass { equant, oblate, prolate, bladed };
+ZinggClass zingg_class(const BoxDimensions& box);
+std::string to_string(ZinggClass c);
+
+struct ShapeDescriptors {
+  double volume = 0;                      ///< [m^3]
+  double surface_area = 0;                ///< [m^2]
+  double equivalent_diameter = 0;         ///< (6 V / pi)^(1/3) [m]
+  BoxDimensions box;
+  double sieve_size = 0;                  ///< [m]
+  double sphericity = 0;                  ///< Wadell: pi^(1/3) (6V)^(2/3) / A, 1 for a ball
+  ZinggClass zingg = ZinggClass::equant;
+  /// GB/T 14685 needle (L > 2.4 d_ref) and flaky (S < 0.4 d_ref) particles, with
+  /// d_ref the mean size of the particle's sieve class (here: its sieve size
+  /// unless classify_needle_flaky is called with the class mean).
+  bool needle = false;
+  bool flaky = false;
+};
+
+/// All descriptors; `volume` is the exact volume if known (otherwise pass shape.volume()).
+ShapeDescriptors describe(const ConvexShape& shape, double volume);
+
+/// Re-evaluates needle/flaky against a reference size [m] (e.g. a class mean).
+void classify_needle_flaky(ShapeDescriptors& d, double reference_size);
+
+}  // namespace polydem

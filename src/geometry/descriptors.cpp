@@ -1,0 +1,215 @@
+#include "polydem/geometry/descriptors.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+namespace polydem {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+
+double cross2(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+/// Andrew's monotone chain; `pts` is reordered. Result CCW without repeats.
+void hull2d(std::vector<Vec2>& pts, std::vector<Vec2>& hull) {
+  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  hull.assign(2 * pts.size(), Vec2::Zero());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross2(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross2(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  hull.resize(k > 1 ? k - 1 : k);
+}
+
+/// Orthonormal basis (e1, e2) of the plane perpendicular to unit u.
+void plane_basis(const Vec3& u, Vec3& e1, Vec3& e2) {
+  const Vec3 a = std::abs(u.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  e1 = u.cross(a).normalized();
+  e2 = u.cross(e1);
+}
+
+void project(const ConvexShape& s, const Vec3& e1, const Vec3& e2, std::vector<Vec2>& pts) {
+  pts.resize(s.vertices.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = Vec2(s.vertices[i].dot(e1), s.vertices[i].dot(e2));
+}
+
+double width(const std::vector<Vec2>& hull, const Vec2& dir) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const Vec2& p : hull) {
+    const double t = p.dot(dir);
+    lo = std::min(lo, t), hi = std::max(hi, t);
+  }
+  return hi - lo;
+}
+
+/// Smallest enclosing square side of a convex polygon over rotations.
+double min_square_side(const std::vector<Vec2>& hull) {
+  auto side = [&](double th) {
+    const Vec2 d(std::cos(th), std::sin(th));
+    return std::max(width(hull, d), width(hull, Vec2(-d.y(), d.x())));
+  };
+  const int samples = 48;
+  const double period = std::numbers::pi / 2;
+  int best = 0;
+  double best_val = INFINITY;
+  for (int i = 0; i < samples; ++i) {
+    const double v = side(period * i / samples);
+    if (v < best_val) best_val = v, best = i;
+  }
+  // Golden-section refinement in the bracketing samples.
+  double a = period * (best - 1) / samples, b = period * (best + 1) / samples;
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  double c = b - g * (b - a), d = a + g * (b - a), fc = side(c), fd = side(d);
+  for (int it = 0; it < 40; ++it) {
+    if (fc < fd) b = d, d = c, fd = fc, c = b - g * (b - a), fc = side(c);
+    else a = c, c = d, fc = fd, d = a + g * (b - a), fd = side(d);
+  }
+  return std::min({best_val, fc, fd});
+}
+
+}  // namespace
+
+BoxDimensions bounding_box_dimensions(const ConvexShape& s) {
+  std::vector<Vec2> pts, hull;
+  double best_volume = INFINITY;
+  Vec3 best_ext = Vec3::Zero();
+  Mat3 best_axes = Mat3::Identity();
+  auto consider = [&](const Mat3& axes, const Vec3& ext) {
+    const double v = ext.prod();
+    if (v < best_volume) best_volume = v, best_ext = ext, best_axes = axes;
+  };
+  // Principal-axis box (the shape frame).
+  {
+    Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+    for (const Vec3& v : s.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    consider(Mat3::Identity(), hi - lo);
+  }
+  for (const Plane& face : s.face_planes) {
+    const Vec3& n = face.normal;
+    double lo = INFINITY, hi = -INFINITY;
+    for (const Vec3& v : s.vertices) lo = std::min(lo, v.dot(n)), hi = std::max(hi, v.dot(n));
+    Vec3 e1, e2;
+    plane_basis(n, e1, e2);
+    project(s, e1, e2, pts);
+    hull2d(pts, hull);
+    // Rotating calipers: the minimal-area rectangle has a side on a hull edge.
+    const std::size_t m = hull.size();
+    for (std::size_t i = 0; i < m; ++i) {
+      Vec2 d = hull[(i + 1) % m] - hull[i];
+      const double len = d.norm();
+      if (len == 0) continue;
+      d /= len;
+      const Vec2 p(-d.y(), d.x());
+      const double w1 = width(hull, d), w2 = width(hull, p);
+      Mat3 axes;
+      axes.col(0) = d.x() * e1 + d.y() * e2;
+      axes.col(1) = p.x() * e1 + p.y() * e2;
+      axes.col(2) = n;
+      consider(axes, Vec3(w1, w2, hi - lo));
+    }
+  }
+  std::array<int, 3> order = {0, 1, 2};
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return best_ext[a] > best_ext[b]; });
+  BoxDimensions box;
+  box.long_dim = best_ext[order[0]];
+  box.intermediate_dim = best_ext[order[1]];
+  box.short_dim = best_ext[order[2]];
+  for (int c = 0; c < 3; ++c) box.axes.col(c) = best_axes.col(order[c]);
+  return box;
+}
+
+double sieve_size(const ConvexShape& s, int directions) {
+  std::vector<Vec2> pts, hull;
+  auto aperture = [&](const Vec3& u) {
+    Vec3 e1, e2;
+    plane_basis(u.normalized(), e1, e2);
+    project(s, e1, e2, pts);
+    hull2d(pts, hull);
+    return min_square_side(hull);
+  };
+  // Passage directions on a Fibonacci hemisphere (u and -u are the same passage).
+  struct Candidate { double size; Vec3 u; };
+  std::vector<Candidate> c;
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < directions; ++i) {
+    const double z = 1.0 - (i + 0.5) / directions;
+    const double r = std::sqrt(1 - z * z);
+    const Vec3 u(r * std::cos(golden * i), r * std::sin(golden * i), z);
+    c.push_back({aperture(u), u});
+  }
+  std::sort(c.begin(), c.end(), [](const Candidate& a, const Candidate& b) { return a.size < b.size; });
+  double best = c.front().size;
+  // Local pattern search from the best few directions.
+  const double start_step = 2.0 / std::sqrt(static_cast<double>(directions));
+  for (std::size_t k = 0; k < std::min<std::size_t>(3, c.size()); ++k) {
+    Vec3 u = c[k].u;
+    double f = c[k].size;
+    for (double step = start_step; step > 1e-5; step *= 0.5) {
+      bool improved = true;
+      while (improved) {
+        improved = false;
+        Vec3 e1, e2;
+        plane_basis(u, e1, e2);
+        for (const Vec3& t : {e1, Vec3(-e1), e2, Vec3(-e2)}) {
+          const Vec3 v = (u + step * t).normalized();
+          const double fv = aperture(v);
+          if (fv < f) {
+            f = fv, u = v, improved = true;
+            break;
+          }
+        }
+      }
+    }
+    best = std::min(best, f);
+  }
+  return best;
+}
+
+ZinggClass zingg_class(const BoxDimensions& b) {
+  const double p = b.intermediate_dim / b.long_dim, q = b.short_dim / b.intermediate_dim;
+  const double t = 2.0 / 3.0;
+  if (p > t) return q > t ? ZinggClass::equant : ZinggClass::oblate;
+  return q > t ? ZinggClass::prolate : ZinggClass::bladed;
+}
+
+std::string to_string(ZinggClass c) {
+  switch (c) {
+    case ZinggClass::equant: return "equant";
+    case ZinggClass::oblate: return "oblate";
+    case ZinggClass::prolate: return "prolate";
+    case ZinggClass::bladed: return "bladed";
+  }
+  return "?";
+}
+
+void classify_needle_flaky(ShapeDescriptors& d, double reference_size) {
+  d.needle = d.box.long_dim > 2.4 * reference_size;
+  d.flaky = d.box.short_dim < 0.4 * reference_size;
+}
+
+ShapeDescriptors describe(const ConvexShape& shape, double volume) {
+  ShapeDescriptors d;
+  d.volume = volume;
+  d.surface_area = shape.surface_area();
+  d.equivalent_diameter = std::cbrt(6.0 * volume / std::numbers::pi);
+  d.box = bounding_box_dimensions(shape);
+  d.sieve_size = sieve_size(shape);
+  d.sphericity = std::cbrt(std::numbers::pi) * std::pow(6.0 * volume, 2.0 / 3.0) / d.surface_area;
+  d.zingg = zingg_class(d.box);
+  classify_needle_flaky(d, d.sieve_size);
+  return d;
+}
+
+}  // namespace polydem

@@ -1,0 +1,20 @@
+# One test executable per subsystem folder (tests/<module>/*.cpp).
+include(GoogleTest)
+file(GLOB POLYDEM_TEST_MODULES LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(module ${POLYDEM_TEST_MODULES})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${module})
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+    if(sources)
+      set(target test_${module})
+      add_executable(${target} ${sources})
+      target_link_libraries(${target} PRIVATE polydem GTest::gtest_main nlohmann_json::nlohmann_json)
+      # The CGAL oracles in tests are deliberately independent of src/.
+      if(module STREQUAL "contact" OR module STREQUAL "geometry")
+        target_link_libraries(${target} PRIVATE CGAL::CGAL)
+      endif()
+      target_compile_definitions(${target} PRIVATE POLYDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                   POLYDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+      gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+    endif()
+  endif()
+endforeach()

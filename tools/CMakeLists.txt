@@ -1,0 +1,5 @@
+foreach(tool polygen polyshear)
+  file(GLOB ${tool}_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}*.cpp)
+  add_executable(${tool} ${${tool}_SOURCES})
+  target_link_libraries(${tool} PRIVATE polydem CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+endforeach()
