@@ -1,191 +1,231 @@
-// Exact convex polyhedra: construction, half-space clipping and mass
-// properties in exact rational arithmetic (CGAL::Exact_rational, GMP), and the
-// CGAL convex hull used to build simulation shapes. This and its sibling
-// exact_*.cpp files are the only translation units that include CGAL.
+// Exact convex polyhedra: half-space clipping and mass properties in exact
+// integer arithmetic (GMP, the number backend of CGAL's exact kernels).
+//
+// Representation: vertex v is the rational point (X, Y, Z) / (W 2^s), with
+// integers X, Y, Z, W > 0 (GMP) and one binary scale s per polyhedron. Points
+// given as doubles have W = 1; clipping creates points with W > 1. Nothing is
+// ever rounded: a new vertex on edge (a, b) cut by N . X = D W is
+// (Δb Pa - Δa Pb) with Δ = N . X - D W, reduced by the gcd of its four entries.
+// Mass properties are sums of per-tetrahedron polynomials: tetrahedra whose
+// vertices all have W = 1 and small coordinates are summed in 256-bit integers,
+// the others as fractions without gcds (pairwise, fraction-free), and only the
+// final quotients are rounded, correctly, to double.
 #include "polydem/geometry/exact_polyhedron.hpp"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Exact_rational.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/convex_hull_3.h>
+#include <gmpxx.h>
+#include <mpfr.h>
 
 #include <algorithm>
+#include <boost/multiprecision/cpp_int.hpp>
 #include <cmath>
 #include <map>
-#include <numeric>
-#include <tuple>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
 
+#include "exact_hull.hpp"
+
 namespace polydem {
 namespace {
 
-using FT = CGAL::Exact_rational;
+using Z = mpz_class;
+using Q = mpq_class;
+using Int256 = boost::multiprecision::int256_t;
 
-struct EPoint {
-  FT x, y, z;
+struct HPoint {
+  Z x, y, z, w;
 };
 
-EPoint to_exact(const Vec3& v) { return {FT(v.x()), FT(v.y()), FT(v.z())}; }
-
-EPoint sub(const EPoint& a, const EPoint& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-FT dot(const EPoint& a, const EPoint& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-EPoint cross(const EPoint& a, const EPoint& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
-/// Correctly rounded (to nearest, ties to even) conversion to double.
-double round_nearest(const FT& x) {
-  const std::pair<double, double> iv = CGAL::to_interval(x);
-  if (iv.first == iv.second) return iv.first;
-  const FT mid = (FT(iv.first) + FT(iv.second)) / 2;
-  const CGAL::Comparison_result c = CGAL::compare(x, mid);
-  if (c == CGAL::SMALLER) return iv.first;
-  if (c == CGAL::LARGER) return iv.second;
+/// Number of fractional binary digits of x (0 for integers).
+int fraction_bits(double x) {
+  if (x == 0.0 || !std::isfinite(x)) return 0;
   int e = 0;
-  const double m = std::frexp(iv.first, &e);
-  const auto mantissa = static_cast<long long>(std::ldexp(m, 53));
-  return (mantissa % 2 == 0) ? iv.first : iv.second;
+  const double f = std::frexp(std::abs(x), &e);  // x = f 2^e, f in [0.5, 1)
+  auto m = static_cast<std::uint64_t>(std::ldexp(f, 53));
+  int bits = 53 - e;
+  while (bits > 0 && (m & 1u) == 0) m >>= 1, --bits;
+  return std::max(bits, 0);
 }
 
-using EKernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using HullMesh = CGAL::Surface_mesh<EKernel::Point_3>;
-
-/// Union-find over faces.
-struct DisjointSets {
-  std::vector<int> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
+/// x 2^s as an exact integer (x 2^s must be an integer).
+Z scaled_integer(double x, int s) {
+  if (x == 0.0) return 0;
+  int e = 0;
+  const double f = std::frexp(x, &e);
+  Z m;
+  mpz_set_d(m.get_mpz_t(), std::ldexp(f, 53));  // exact: |f| 2^53 < 2^53 is an integer
+  const int shift = e - 53 + s;
+  if (shift >= 0) {
+    mpz_mul_2exp(m.get_mpz_t(), m.get_mpz_t(), shift);
+  } else {
+    mpz_tdiv_q_2exp(m.get_mpz_t(), m.get_mpz_t(), -shift);  // exact by choice of s
   }
-  void unite(int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  return m;
+}
+
+/// num / den 2^exp2 rounded to the nearest double (den > 0).
+double round_ratio(const Z& num, const Z& den, long exp2 = 0) {
+  if (num == 0) return 0.0;
+  mpfr_t n, d, r;
+  mpfr_init2(n, std::max<mpfr_prec_t>(static_cast<mpfr_prec_t>(mpz_sizeinbase(num.get_mpz_t(), 2)), MPFR_PREC_MIN));
+  mpfr_init2(d, std::max<mpfr_prec_t>(static_cast<mpfr_prec_t>(mpz_sizeinbase(den.get_mpz_t(), 2)), MPFR_PREC_MIN));
+  mpfr_init2(r, 53);
+  mpfr_set_z(n, num.get_mpz_t(), MPFR_RNDN);  // exact: precision holds every bit
+  mpfr_set_z(d, den.get_mpz_t(), MPFR_RNDN);
+  mpfr_div(r, n, d, MPFR_RNDN);  // the only rounding
+  mpfr_mul_2si(r, r, exp2, MPFR_RNDN);  // exact (no overflow or underflow in practice)
+  const double out = mpfr_get_d(r, MPFR_RNDN);
+  mpfr_clears(n, d, r, static_cast<mpfr_ptr>(nullptr));
+  return out;
+}
+
+Z det3(const Z& ax, const Z& ay, const Z& az, const Z& bx, const Z& by, const Z& bz, const Z& cx, const Z& cy,
+       const Z& cz) {
+  return ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx);
+}
+
+/// Partial sums of the tetrahedron integrals over a set of fan triangles:
+/// 6V = n0 / q, 24 (first moment) = n1 / q^2, 120 (second moment) = n2 / q^3,
+/// in units of the polyhedron's scale. Second moments: xx yy zz xy yz zx.
+/// q is the product of W over `verts`, the (sorted, distinct) fractional
+/// vertices involved, so merging two sums uses the least common multiple of
+/// their denominators without computing a gcd.
+struct Moments {
+  std::vector<int> verts;
+  Z q = 1;
+  Z n0 = 0;
+  Z n1[3] = {0, 0, 0};
+  Z n2[6] = {0, 0, 0, 0, 0, 0};
+
+  void add(const Moments& o, const std::vector<HPoint>& vertices) {
+    // fa: W of vertices only o has (scales this); fb: of vertices only this has.
+    Z fa = 1, fb = 1;
+    std::vector<int> merged;
+    merged.reserve(verts.size() + o.verts.size());
+    std::size_t i = 0, j = 0;
+    while (i < verts.size() || j < o.verts.size()) {
+      if (j == o.verts.size() || (i < verts.size() && verts[i] < o.verts[j])) {
+        fb *= vertices[verts[i]].w;
+        merged.push_back(verts[i++]);
+      } else if (i == verts.size() || o.verts[j] < verts[i]) {
+        fa *= vertices[o.verts[j]].w;
+        merged.push_back(o.verts[j++]);
+      } else {
+        merged.push_back(verts[i]);
+        ++i, ++j;
+      }
+    }
+    verts = std::move(merged);
+    if (fa == 1 && fb == 1) {
+      n0 += o.n0;
+      for (int k = 0; k < 3; ++k) n1[k] += o.n1[k];
+      for (int k = 0; k < 6; ++k) n2[k] += o.n2[k];
+      return;
+    }
+    const Z fa2 = fa * fa, fb2 = fb * fb, fa3 = fa2 * fa, fb3 = fb2 * fb;
+    n0 = n0 * fa + o.n0 * fb;
+    for (int k = 0; k < 3; ++k) n1[k] = n1[k] * fa2 + o.n1[k] * fb2;
+    for (int k = 0; k < 6; ++k) n2[k] = n2[k] * fa3 + o.n2[k] * fb3;
+    q *= fa;
   }
 };
 
-/// Puts a polyhedron in a canonical numbering that depends only on its
-/// geometry: vertices in lexicographic order of coordinates, each face loop
-/// starting at its smallest vertex, faces sorted. CGAL's hull order depends on
-/// internal random state; this makes the output reproducible.
-void canonicalize(std::vector<Vec3>& vertices, std::vector<std::vector<int>>& faces) {
-  std::vector<int> order(vertices.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    const Vec3 &p = vertices[a], &q = vertices[b];
-    return std::tie(p.x(), p.y(), p.z()) < std::tie(q.x(), q.y(), q.z());
-  });
-  std::vector<int> rank(vertices.size());
-  std::vector<Vec3> sorted(vertices.size());
-  for (std::size_t i = 0; i < order.size(); ++i) rank[order[i]] = static_cast<int>(i), sorted[i] = vertices[order[i]];
-  vertices = std::move(sorted);
-  for (auto& f : faces) {
-    for (int& v : f) v = rank[v];
-    std::rotate(f.begin(), std::min_element(f.begin(), f.end()), f.end());
+constexpr int kPairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {2, 0}};
+
+/// Fan triangle (a, b, c) with the origin as apex, general homogeneous case.
+Moments triangle_moments(const std::vector<HPoint>& vertices, int ia, int ib, int ic) {
+  const HPoint& a = vertices[ia];
+  const HPoint& b = vertices[ib];
+  const HPoint& c = vertices[ic];
+  Moments m;
+  for (int v : {ia, ib, ic})
+    if (vertices[v].w != 1) m.verts.push_back(v);
+  std::sort(m.verts.begin(), m.verts.end());
+  const Z wbc = b.w * c.w, wac = a.w * c.w, wab = a.w * b.w;
+  m.q = a.w * wbc;
+  const Z dn = det3(a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z);
+  if (dn == 0) return m;  // zero numerators: any q is fine
+  const Z* A[3] = {&a.x, &a.y, &a.z};
+  const Z* B[3] = {&b.x, &b.y, &b.z};
+  const Z* C[3] = {&c.x, &c.y, &c.z};
+  Z s[3];
+  for (int i = 0; i < 3; ++i) s[i] = *A[i] * wbc + *B[i] * wac + *C[i] * wab;
+  const Z wbc2 = wbc * wbc, wac2 = wac * wac, wab2 = wab * wab;
+  m.n0 = dn;
+  for (int i = 0; i < 3; ++i) m.n1[i] = dn * s[i];
+  for (int k = 0; k < 6; ++k) {
+    const int i = kPairs[k][0], j = kPairs[k][1];
+    m.n2[k] = dn * (*A[i] * *A[j] * wbc2 + *B[i] * *B[j] * wac2 + *C[i] * *C[j] * wab2 + s[i] * s[j]);
   }
-  std::sort(faces.begin(), faces.end());
+  return m;
 }
 
-/// Convex hull of points as polygonal faces: triangles of the CGAL hull (exact
-/// predicates on the double input) merged with their neighbours when the
-/// neighbour's far vertex is within `plane_tolerance` of the triangle's plane
-/// (0: exactly coplanar, decided by an exact orientation predicate).
-void hull_faces(std::span<const Vec3> points, double plane_tolerance, std::vector<Vec3>& out_vertices,
-                std::vector<std::vector<int>>& out_faces) {
-  std::vector<EKernel::Point_3> pts;
-  pts.reserve(points.size());
-  for (const Vec3& p : points) {
-    if (!p.allFinite()) throw std::invalid_argument("convex hull: non-finite input point");
-    pts.emplace_back(p.x(), p.y(), p.z());
-  }
-  if (pts.size() < 4) throw std::invalid_argument("convex hull: fewer than 4 points");
-  HullMesh mesh;
-  CGAL::convex_hull_3(pts.begin(), pts.end(), mesh);
-  if (CGAL::num_faces(mesh) < 4 || !CGAL::is_triangle_mesh(mesh))
-    throw std::invalid_argument("convex hull: input points are not full-dimensional");
+/// Same for W = 1 and |coordinates| < 2^40: fits 256-bit integers exactly
+/// (|det| < 2^123, |quadratic| < 2^85, sums of < 2^40 terms < 2^248).
+struct SmallMoments {
+  Int256 n0 = 0;
+  Int256 n1[3] = {0, 0, 0};
+  Int256 n2[6] = {0, 0, 0, 0, 0, 0};
 
-  // Dense vertex numbering (in CGAL's order, deterministic for the same input).
-  std::vector<int> vindex(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), -1);
-  out_vertices.clear();
-  for (auto v : mesh.vertices()) {
-    vindex[v.idx()] = static_cast<int>(out_vertices.size());
-    const auto& p = mesh.point(v);
-    out_vertices.emplace_back(p.x(), p.y(), p.z());
-  }
-  std::vector<int> findex(mesh.number_of_faces() + mesh.number_of_removed_faces(), -1);
-  int nf = 0;
-  for (auto f : mesh.faces()) findex[f.idx()] = nf++;
-
-  DisjointSets groups(nf);
-  for (auto e : mesh.edges()) {
-    const auto h = mesh.halfedge(e);
-    const auto o = mesh.opposite(h);
-    const auto& a = mesh.point(mesh.source(h));
-    const auto& b = mesh.point(mesh.target(h));
-    const auto& c = mesh.point(mesh.target(mesh.next(h)));
-    const auto& d = mesh.point(mesh.target(mesh.next(o)));
-    bool merge;
-    if (plane_tolerance <= 0.0) {
-      merge = CGAL::coplanar(a, b, c, d);
-    } else {
-      const Vec3 pa(a.x(), a.y(), a.z()), pb(b.x(), b.y(), b.z()), pc(c.x(), c.y(), c.z()),
-          pd(d.x(), d.y(), d.z());
-      const Vec3 n = (pb - pa).cross(pc - pa);
-      const Vec3 m = (pa - pb).cross(pd - pb);
-      const double nn = n.norm(), mn = m.norm();
-      merge = CGAL::coplanar(a, b, c, d) ||
-              (nn > 0 && mn > 0 && std::abs(n.dot(pd - pa)) / nn <= plane_tolerance &&
-               std::abs(m.dot(pc - pb)) / mn <= plane_tolerance);
+  void add_triangle(const std::int64_t* a, const std::int64_t* b, const std::int64_t* c) {
+    const Int256 dn = Int256(a[0]) * (Int256(b[1]) * c[2] - Int256(b[2]) * c[1]) -
+                      Int256(a[1]) * (Int256(b[0]) * c[2] - Int256(b[2]) * c[0]) +
+                      Int256(a[2]) * (Int256(b[0]) * c[1] - Int256(b[1]) * c[0]);
+    if (dn == 0) return;
+    std::int64_t s[3];
+    for (int i = 0; i < 3; ++i) s[i] = a[i] + b[i] + c[i];
+    n0 += dn;
+    for (int i = 0; i < 3; ++i) n1[i] += dn * s[i];
+    for (int k = 0; k < 6; ++k) {
+      const int i = kPairs[k][0], j = kPairs[k][1];
+      const Int256 quad = Int256(a[i]) * a[j] + Int256(b[i]) * b[j] + Int256(c[i]) * c[j] + Int256(s[i]) * s[j];
+      n2[k] += dn * quad;
     }
-    if (merge) groups.unite(findex[mesh.face(h).idx()], findex[mesh.face(o).idx()]);
   }
+};
 
-  // Boundary half-edges of each group, chained into one CCW loop per group.
-  std::map<int, std::unordered_map<int, int>> next_in_group;  // group -> (from -> to)
-  for (auto h : mesh.halfedges()) {
-    if (mesh.is_border(h)) continue;
-    const int g = groups.find(findex[mesh.face(h).idx()]);
-    const int go = groups.find(findex[mesh.face(mesh.opposite(h)).idx()]);
-    if (g == go) continue;
-    next_in_group[g][vindex[mesh.source(h).idx()]] = vindex[mesh.target(h).idx()];
-  }
-  out_faces.clear();
-  for (auto& [g, next] : next_in_group) {
-    std::vector<int> loop;
-    const int start = std::min_element(next.begin(), next.end())->first;
-    int v = start;
-    do {
-      loop.push_back(v);
-      auto it = next.find(v);
-      if (it == next.end() || loop.size() > next.size())
-        throw std::logic_error("convex hull: face boundary is not a simple loop");
-      v = it->second;
-    } while (v != start);
-    if (loop.size() != next.size()) throw std::logic_error("convex hull: face with several boundary loops");
-    out_faces.push_back(std::move(loop));
-  }
-  canonicalize(out_vertices, out_faces);
+Z to_mpz(const Int256& v) {
+  Z out;
+  const std::string digits = v.str();
+  out.set_str(digits, 10);
+  return out;
 }
 
 }  // namespace
 
 // ---------------------------------------------------------------------------
-// ExactPolyhedron
 
 struct ExactPolyhedron::Impl {
-  std::vector<EPoint> vertices;
+  int scale = 0;  // coordinates are X / (W 2^scale)
+  std::vector<HPoint> vertices;
   std::vector<std::vector<int>> faces;  // CCW seen from outside
+
+  void set_vertices(std::span<const Vec3> pts) {
+    scale = 0;
+    for (const Vec3& p : pts)
+      for (int i = 0; i < 3; ++i) scale = std::max(scale, fraction_bits(p[i]));
+    vertices.clear();
+    vertices.reserve(pts.size());
+    for (const Vec3& p : pts)
+      vertices.push_back({scaled_integer(p.x(), scale), scaled_integer(p.y(), scale), scaled_integer(p.z(), scale), 1});
+  }
+
+  Q coordinate(const HPoint& v, int axis) const {
+    const Z& c = axis == 0 ? v.x : axis == 1 ? v.y : v.z;
+    Q q(c, v.w);
+    q.canonicalize();
+    mpq_div_2exp(q.get_mpq_t(), q.get_mpq_t(), scale);
+    return q;
+  }
 
   void compact() {
     std::vector<int> remap(vertices.size(), -1);
-    std::vector<EPoint> kept;
+    std::vector<HPoint> kept;
     for (auto& f : faces)
       for (int& v : f) {
         if (remap[v] < 0) {
           remap[v] = static_cast<int>(kept.size());
-          kept.push_back(vertices[v]);
+          kept.push_back(std::move(vertices[v]));
         }
         v = remap[v];
       }
@@ -206,28 +246,26 @@ ExactPolyhedron& ExactPolyhedron::operator=(ExactPolyhedron&&) noexcept = defaul
 ExactPolyhedron ExactPolyhedron::hull(std::span<const Vec3> points) {
   std::vector<Vec3> verts;
   std::vector<std::vector<int>> faces;
-  hull_faces(points, 0.0, verts, faces);
+  detail::hull_faces(points, 0.0, verts, faces);
   ExactPolyhedron p;
-  p.impl_->vertices.reserve(verts.size());
-  for (const Vec3& v : verts) p.impl_->vertices.push_back(to_exact(v));
+  p.impl_->set_vertices(verts);
   p.impl_->faces = std::move(faces);
   return p;
 }
 
 ExactPolyhedron ExactPolyhedron::from_faces(std::span<const Vec3> vertices,
                                             std::span<const std::vector<int>> faces) {
-  ExactPolyhedron p;
-  for (const Vec3& v : vertices) {
+  for (const Vec3& v : vertices)
     if (!v.allFinite()) throw std::invalid_argument("polyhedron: non-finite vertex");
-    p.impl_->vertices.push_back(to_exact(v));
-  }
   for (const auto& f : faces) {
     if (f.size() < 3) throw std::invalid_argument("polyhedron: face with fewer than 3 vertices");
     for (int v : f)
       if (v < 0 || static_cast<std::size_t>(v) >= vertices.size())
-        throw std::invalid_argument("polyhedron: face refers to vertex " + std::to_string(v) +
-                                    " of " + std::to_string(vertices.size()));
+        throw std::invalid_argument("polyhedron: face refers to vertex " + std::to_string(v) + " of " +
+                                    std::to_string(vertices.size()));
   }
+  ExactPolyhedron p;
+  p.impl_->set_vertices(vertices);
   p.impl_->faces.assign(faces.begin(), faces.end());
   if (!p.is_valid_exact()) throw std::invalid_argument("polyhedron: not closed, convex and outward-oriented");
   return p;
@@ -241,16 +279,20 @@ bool ExactPolyhedron::clip(const HalfSpace& h) {
   if (!h.normal.allFinite() || !std::isfinite(h.offset) || h.normal.isZero())
     throw std::invalid_argument("clip: half-space must have a finite non-zero normal and finite offset");
   Impl& m = *impl_;
-  const EPoint n = to_exact(h.normal);
-  const FT d(h.offset);
+  // N . X <= D W with integers: n 2^t and d 2^t 2^scale.
+  int t = fraction_bits(h.offset);
+  for (int i = 0; i < 3; ++i) t = std::max(t, fraction_bits(h.normal[i]));
+  const Z nx = scaled_integer(h.normal.x(), t), ny = scaled_integer(h.normal.y(), t),
+          nz = scaled_integer(h.normal.z(), t), d = scaled_integer(h.offset, t + m.scale);
 
   const std::size_t nv = m.vertices.size();
-  std::vector<FT> dist(nv);
+  std::vector<Z> dist(nv);
   std::vector<int> side(nv);
   bool any_out = false, any_in = false;
   for (std::size_t i = 0; i < nv; ++i) {
-    dist[i] = dot(n, m.vertices[i]) - d;
-    side[i] = CGAL::sign(dist[i]);
+    const HPoint& v = m.vertices[i];
+    dist[i] = nx * v.x + ny * v.y + nz * v.z - d * v.w;
+    side[i] = sgn(dist[i]);
     any_out |= side[i] > 0;
     any_in |= side[i] < 0;
   }
@@ -260,13 +302,25 @@ bool ExactPolyhedron::clip(const HalfSpace& h) {
   // New vertex on each crossing edge, shared by the two faces of the edge.
   std::map<std::pair<int, int>, int> edge_vertex;
   auto crossing = [&](int a, int b) {
-    const auto key = std::minmax(a, b);
-    auto [it, inserted] = edge_vertex.try_emplace(key, 0);
+    if (side[a] > 0) std::swap(a, b);  // a inside (Δa < 0), b outside (Δb > 0)
+    auto [it, inserted] = edge_vertex.try_emplace({a, b}, 0);
     if (inserted) {
-      const EPoint& pa = m.vertices[a];
-      const EPoint& pb = m.vertices[b];
-      const FT t = dist[a] / (dist[a] - dist[b]);
-      m.vertices.push_back({pa.x + t * (pb.x - pa.x), pa.y + t * (pb.y - pa.y), pa.z + t * (pb.z - pa.z)});
+      const HPoint& pa = m.vertices[a];
+      const HPoint& pb = m.vertices[b];
+      const Z& da = dist[a];
+      const Z& db = dist[b];
+      HPoint p{db * pa.x - da * pb.x, db * pa.y - da * pb.y, db * pa.z - da * pb.z, db * pa.w - da * pb.w};
+      Z g;
+      mpz_gcd(g.get_mpz_t(), p.x.get_mpz_t(), p.y.get_mpz_t());
+      mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), p.z.get_mpz_t());
+      mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), p.w.get_mpz_t());
+      if (g > 1) {
+        mpz_divexact(p.x.get_mpz_t(), p.x.get_mpz_t(), g.get_mpz_t());
+        mpz_divexact(p.y.get_mpz_t(), p.y.get_mpz_t(), g.get_mpz_t());
+        mpz_divexact(p.z.get_mpz_t(), p.z.get_mpz_t(), g.get_mpz_t());
+        mpz_divexact(p.w.get_mpz_t(), p.w.get_mpz_t(), g.get_mpz_t());
+      }
+      m.vertices.push_back(std::move(p));
       it->second = static_cast<int>(m.vertices.size()) - 1;
     }
     return it->second;
@@ -313,69 +367,127 @@ bool ExactPolyhedron::clip(const HalfSpace& h) {
 MassProperties ExactPolyhedron::mass_properties(double scale) const {
   const Impl& m = *impl_;
   if (m.faces.empty()) throw std::logic_error("mass properties of an empty polyhedron");
-  // Tetrahedra from a reference vertex (keeps the numbers small) to each fan
-  // triangle; the sums carry a factor D = det[a b c] that is divided out once.
-  const EPoint& o = m.vertices[m.faces.front().front()];
-  FT vol6(0);                  // sum D
-  FT first[3] = {0, 0, 0};     // sum D (a + b + c)
-  FT second[6] = {0, 0, 0, 0, 0, 0};  // sum D (a_i a_j + b_i b_j + c_i c_j + s_i s_j): xx yy zz xy yz zx
-  for (const auto& f : m.faces) {
-    const EPoint a = sub(m.vertices[f[0]], o);
-    for (std::size_t i = 1; i + 1 < f.size(); ++i) {
-      const EPoint b = sub(m.vertices[f[i]], o);
-      const EPoint c = sub(m.vertices[f[i + 1]], o);
-      const FT D = dot(a, cross(b, c));
-      if (CGAL::is_zero(D)) continue;
-      const EPoint s{a.x + b.x + c.x, a.y + b.y + c.y, a.z + b.z + c.z};
-      vol6 += D;
-      first[0] += D * s.x;
-      first[1] += D * s.y;
-      first[2] += D * s.z;
-      second[0] += D * (a.x * a.x + b.x * b.x + c.x * c.x + s.x * s.x);
-      second[1] += D * (a.y * a.y + b.y * b.y + c.y * c.y + s.y * s.y);
-      second[2] += D * (a.z * a.z + b.z * b.z + c.z * c.z + s.z * s.z);
-      second[3] += D * (a.x * a.y + b.x * b.y + c.x * c.y + s.x * s.y);
-      second[4] += D * (a.y * a.z + b.y * b.z + c.y * c.z + s.y * s.z);
-      second[5] += D * (a.z * a.x + b.z * b.x + c.z * c.x + s.z * s.x);
+  if (!(scale > 0) || !std::isfinite(scale)) throw std::invalid_argument("mass properties: scale must be positive");
+
+  // Small integer coordinates of W = 1 vertices for the 256-bit path.
+  const Z limit = Z(1) << 40;
+  std::vector<std::array<std::int64_t, 3>> small(m.vertices.size());
+  std::vector<char> is_small(m.vertices.size(), 0);
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    const HPoint& v = m.vertices[i];
+    if (v.w == 1 && abs(v.x) < limit && abs(v.y) < limit && abs(v.z) < limit) {
+      is_small[i] = 1;
+      small[i] = {v.x.get_si(), v.y.get_si(), v.z.get_si()};
     }
   }
-  // Scaling by k multiplies D by k^3 and every coordinate by k.
-  const FT k(scale), k2 = k * k, k3 = k2 * k, k5 = k3 * k2;
-  vol6 *= k3;
-  for (FT& f : first) f *= k3 * k;
-  for (FT& s : second) s *= k5;
-  // V = vol6 / 6; first moment = first / 24; second moment = second / 120.
-  const FT V = vol6 / 6;
-  const FT cx = first[0] / (4 * vol6), cy = first[1] / (4 * vol6), cz = first[2] / (4 * vol6);
-  // Central second moments C_ij = M_ij - V c_i c_j.
-  const FT Cxx = second[0] / 120 - V * cx * cx;
-  const FT Cyy = second[1] / 120 - V * cy * cy;
-  const FT Czz = second[2] / 120 - V * cz * cz;
-  const FT Cxy = second[3] / 120 - V * cx * cy;
-  const FT Cyz = second[4] / 120 - V * cy * cz;
-  const FT Czx = second[5] / 120 - V * cz * cx;
+  SmallMoments fast;
+  std::vector<Moments> parts;
+  for (const auto& f : m.faces) {
+    // Fan from a W = 1 vertex where the face has one: fewer fractional triangles.
+    std::size_t apex = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (m.vertices[f[i]].w == 1) {
+        apex = i;
+        break;
+      }
+    const std::size_t k = f.size();
+    for (std::size_t i = 1; i + 1 < k; ++i) {
+      const int a = f[apex], b = f[(apex + i) % k], c = f[(apex + i + 1) % k];
+      if (is_small[a] && is_small[b] && is_small[c]) {
+        fast.add_triangle(small[a].data(), small[b].data(), small[c].data());
+      } else {
+        parts.push_back(triangle_moments(m.vertices, a, b, c));
+      }
+    }
+  }
+  // Pairwise (tree) reduction of neighbouring triangles: shared vertices keep
+  // the common denominators near their least common multiple.
+  while (parts.size() > 1) {
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < parts.size(); i += 2) {
+      if (i + 1 < parts.size()) parts[i].add(parts[i + 1], m.vertices);
+      if (out != i) parts[out] = std::move(parts[i]);
+      ++out;
+    }
+    parts.resize(out);
+  }
+  Moments total;
+  total.n0 = to_mpz(fast.n0);
+  for (int i = 0; i < 3; ++i) total.n1[i] = to_mpz(fast.n1[i]);
+  for (int i = 0; i < 6; ++i) total.n2[i] = to_mpz(fast.n2[i]);
+  if (!parts.empty()) total.add(parts.front(), m.vertices);
+  if (total.n0 <= 0) throw std::logic_error("mass properties: non-positive volume (inward faces?)");
+
+  // User scale k = mk 2^ek, exactly; coordinates carry 2^-scale.
+  int ek = 0;
+  const double fk = std::frexp(scale, &ek);
+  const Z mk = scaled_integer(fk, 53);
+  ek -= 53;
+  const long s = m.scale;
+  const Z& q = total.q;
+  const Z& N0 = total.n0;
+  const Z q3 = q * q * q;
 
   MassProperties p;
-  p.volume = round_nearest(V);
-  p.centroid = Vec3(round_nearest(cx + k * o.x), round_nearest(cy + k * o.y), round_nearest(cz + k * o.z));
-  p.inertia(0, 0) = round_nearest(Cyy + Czz);
-  p.inertia(1, 1) = round_nearest(Czz + Cxx);
-  p.inertia(2, 2) = round_nearest(Cxx + Cyy);
-  p.inertia(0, 1) = p.inertia(1, 0) = round_nearest(-Cxy);
-  p.inertia(1, 2) = p.inertia(2, 1) = round_nearest(-Cyz);
-  p.inertia(2, 0) = p.inertia(0, 2) = round_nearest(-Czx);
+  // V = N0 / (6 q) 2^-3s k^3
+  p.volume = round_ratio(N0 * mk * mk * mk, 6 * q, 3L * ek - 3 * s);
+  // c_i = N1_i / (4 q N0) 2^-s k
+  for (int i = 0; i < 3; ++i) p.centroid[i] = round_ratio(total.n1[i] * mk, 4 * q * N0, ek - s);
+  // C_ij = (4 N0 N2_ij - 5 N1_i N1_j) / (480 q^3 N0) 2^-5s k^5
+  Z c[6];
+  for (int k = 0; k < 6; ++k) {
+    const int i = kPairs[k][0], j = kPairs[k][1];
+    c[k] = 4 * N0 * total.n2[k] - 5 * total.n1[i] * total.n1[j];
+  }
+  const Z mk5 = mk * mk * mk * mk * mk;
+  const Z den = 480 * q3 * N0;
+  const long e5 = 5L * ek - 5 * s;
+  p.inertia(0, 0) = round_ratio((c[1] + c[2]) * mk5, den, e5);
+  p.inertia(1, 1) = round_ratio((c[2] + c[0]) * mk5, den, e5);
+  p.inertia(2, 2) = round_ratio((c[0] + c[1]) * mk5, den, e5);
+  p.inertia(0, 1) = p.inertia(1, 0) = round_ratio(-c[3] * mk5, den, e5);
+  p.inertia(1, 2) = p.inertia(2, 1) = round_ratio(-c[4] * mk5, den, e5);
+  p.inertia(2, 0) = p.inertia(0, 2) = round_ratio(-c[5] * mk5, den, e5);
   compute_principal_frame(p);
   return p;
 }
 
 std::vector<Vec3> ExactPolyhedron::rounded_vertices(const Vec3& origin, const Mat3& axes, double scale) const {
-  const EPoint eo = to_exact(origin);
-  const FT k(scale);
-  std::vector<Vec3> out;
-  out.reserve(impl_->vertices.size());
+  const Impl& m = *impl_;
+  if (!(scale > 0) || !std::isfinite(scale)) throw std::invalid_argument("rounded vertices: scale must be positive");
+  // k X / (W 2^s) - o = (mk X 2^(ek - s - E) - mo W 2^(eo - E)) / W * 2^E,
+  // with k = mk 2^ek, o = mo 2^eo and E the smaller exponent: no gcd needed.
+  auto split = [](double x, Z& mant, long& exp) {
+    int e = 0;
+    const double f = std::frexp(x, &e);
+    mant = scaled_integer(f, 53);
+    exp = e - 53;
+  };
+  Z mk;
+  long ek;
+  split(scale, mk, ek);
+  ek -= m.scale;
+  Z mo[3];
+  long eo[3];
+  for (int i = 0; i < 3; ++i) split(origin[i], mo[i], eo[i]);
   const bool identity = axes == Mat3::Identity();
-  for (const EPoint& v : impl_->vertices) {
-    const Vec3 r(round_nearest(k * v.x - eo.x), round_nearest(k * v.y - eo.y), round_nearest(k * v.z - eo.z));
+  std::vector<Vec3> out;
+  out.reserve(m.vertices.size());
+  Z a, b;
+  for (const HPoint& v : m.vertices) {
+    Vec3 r;
+    const Z* c[3] = {&v.x, &v.y, &v.z};
+    for (int i = 0; i < 3; ++i) {
+      const long E = origin[i] == 0.0 ? ek : std::min(ek, eo[i]);
+      a = mk * *c[i];
+      mpz_mul_2exp(a.get_mpz_t(), a.get_mpz_t(), static_cast<mp_bitcnt_t>(ek - E));
+      if (origin[i] != 0.0) {
+        b = mo[i] * v.w;
+        mpz_mul_2exp(b.get_mpz_t(), b.get_mpz_t(), static_cast<mp_bitcnt_t>(eo[i] - E));
+        a -= b;
+      }
+      r[i] = round_ratio(a, v.w, E);
+    }
     out.push_back(identity ? r : Vec3(axes.transpose() * r));
   }
   return out;
@@ -395,21 +507,29 @@ bool ExactPolyhedron::is_valid_exact() const {
     auto it = edges.find({e.second, e.first});
     if (it == edges.end() || it->second != 1) return false;
   }
-  // Convex and outward: every vertex lies on or below every face plane, with
-  // the face plane from Newell's normal of the (exactly planar) face.
+  using P = std::array<Q, 3>;
+  std::vector<P> pts;
+  pts.reserve(m.vertices.size());
+  for (const HPoint& v : m.vertices) pts.push_back({m.coordinate(v, 0), m.coordinate(v, 1), m.coordinate(v, 2)});
+  auto dot = [](const P& a, const P& b) { return Q(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]); };
+  // Convex and outward: every vertex on or below every (exactly planar) face,
+  // with the face normal from Newell's formula.
   for (const auto& f : m.faces) {
-    EPoint nrm{0, 0, 0};
+    P n = {0, 0, 0};
     for (std::size_t i = 0; i < f.size(); ++i) {
-      const EPoint c = cross(m.vertices[f[i]], m.vertices[f[(i + 1) % f.size()]]);
-      nrm.x += c.x, nrm.y += c.y, nrm.z += c.z;
+      const P& a = pts[f[i]];
+      const P& b = pts[f[(i + 1) % f.size()]];
+      n[0] += a[1] * b[2] - a[2] * b[1];
+      n[1] += a[2] * b[0] - a[0] * b[2];
+      n[2] += a[0] * b[1] - a[1] * b[0];
     }
-    if (CGAL::is_zero(nrm.x) && CGAL::is_zero(nrm.y) && CGAL::is_zero(nrm.z)) return false;
-    const FT off = dot(nrm, m.vertices[f[0]]);
+    if (n[0] == 0 && n[1] == 0 && n[2] == 0) return false;
+    const Q off = dot(n, pts[f[0]]);
     for (int v : f)
-      if (dot(nrm, m.vertices[v]) != off) return false;  // planar
+      if (dot(n, pts[v]) != off) return false;
     bool strictly_below = false;
-    for (const EPoint& v : m.vertices) {
-      const int s = CGAL::sign(dot(nrm, v) - off);
+    for (const P& v : pts) {
+      const int s = sgn(dot(n, v) - off);
       if (s > 0) return false;
       strictly_below |= s < 0;
     }
@@ -424,7 +544,7 @@ ConvexShape ExactPolyhedron::to_convex_shape(const MassProperties& props, const 
   double radius = 0.0;
   for (const Vec3& p : pts) radius = std::max(radius, p.norm());
   // Weld vertices closer than the tolerance (relative to size), keeping the
-  // first of each cluster in a deterministic order.
+  // first of each cluster (deterministic order).
   const double weld = cleanup.weld_tolerance * radius;
   std::vector<Vec3> kept;
   kept.reserve(pts.size());
@@ -445,21 +565,6 @@ ConvexShape ExactPolyhedron::to_convex_shape(const MassProperties& props, const 
     report->relative_volume_change = (shape.volume() - props.volume) / props.volume;
   }
   return shape;
-}
-
-// ---------------------------------------------------------------------------
-// ConvexShape::from_points lives here because it needs the CGAL hull.
-
-ConvexShape ConvexShape::from_points(std::span<const Vec3> points, double plane_tolerance) {
-  ConvexShape s;
-  std::vector<std::vector<int>> faces;
-  hull_faces(points, plane_tolerance, s.vertices, faces);
-  for (const auto& f : faces) {
-    for (int v : f) s.face_vertices.push_back(static_cast<std::uint32_t>(v));
-    s.face_offsets.push_back(static_cast<std::uint32_t>(s.face_vertices.size()));
-  }
-  s.finalize();
-  return s;
 }
 
 }  // namespace polydem

@@ -1,0 +1,18 @@
+#pragma once
+// Internal: convex hull as polygonal faces (implemented with CGAL in exact_hull.cpp).
+#include <span>
+#include <vector>
+
+#include "polydem/geometry/types.hpp"
+
+namespace polydem::detail {
+
+/// Hull of `points` (exact predicates on the doubles as given): vertices and
+/// CCW-outward polygonal faces. Adjacent hull triangles are merged when exactly
+/// coplanar, or when each one's far vertex lies within `plane_tolerance` [m] of
+/// the other's plane. Numbering is canonical (lexicographic vertex order).
+/// Throws std::invalid_argument if the points are not full-dimensional.
+void hull_faces(std::span<const Vec3> points, double plane_tolerance, std::vector<Vec3>& vertices,
+                std::vector<std::vector<int>>& faces);
+
+}  // namespace polydem::detail
