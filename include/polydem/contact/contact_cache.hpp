@@ -1,0 +1,45 @@
+#pragma once
+// Per-pair memory of the narrowphase, kept by the time-stepping loop between
+// steps (one per broadphase pair). Plain data, 104 bytes, no heap: an array of
+// these can be stored, copied and reset freely by any thread that owns the pair.
+#include <cstdint>
+
+#include "polydem/geometry/types.hpp"
+
+namespace polydem {
+
+/// Which feature pair of the Minkowski difference A - B carried the last
+/// penetration: the facet of A - B whose plane gave the depth.
+enum class ContactFeature : std::uint8_t {
+  none,
+  face_a,     ///< face index[0] of A against vertex index[1] of B
+  face_b,     ///< vertex index[1] of A against face index[0] of B
+  edge_edge,  ///< edge (index[0], index[1]) of A against edge (index[2], index[3]) of B
+};
+
+/// Outcome of the last query on the pair.
+enum class CacheState : std::uint8_t { empty, separated, overlapping };
+
+struct ContactCache {
+  /// Last unit normal / separating direction, pointing from A to B, in A's
+  /// body frame (so that a common rotation of the pair leaves it valid).
+  Vec3 direction = Vec3::Zero();
+  /// Vertex indices of the last GJK simplex (A and B), simplex_count of them.
+  std::uint32_t simplex_a[4] = {0, 0, 0, 0};
+  std::uint32_t simplex_b[4] = {0, 0, 0, 0};
+  /// Feature indices, see ContactFeature.
+  std::uint32_t feature_index[4] = {0, 0, 0, 0};
+  /// Support hints (last support vertex of A and of B along the normal, and
+  /// along its opposite: the far side used to certify a cached penetration).
+  std::uint32_t hint_a = 0, hint_b = 0;
+  std::uint32_t apex_a = 0, apex_b = 0;
+  /// Steps since the cache was filled from scratch (saturating).
+  std::uint32_t age = 0;
+  std::uint8_t simplex_count = 0;
+  ContactFeature feature = ContactFeature::none;
+  CacheState state = CacheState::empty;
+
+  void reset() { *this = ContactCache{}; }
+};
+
+}  // namespace polydem
