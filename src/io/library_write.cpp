@@ -1,0 +1,158 @@
+#include <ostream>
+
+#include "library_json.hpp"
+#include "polydem/io/atomic_file.hpp"
+#include "polydem/io/library.hpp"
+
+namespace polydem {
+
+using detail::ojson;
+
+Representation parse_representation(const std::string& name) {
+  if (name == "polyhedron") return Representation::polyhedron;
+  if (name == "sphere") return Representation::sphere;
+  if (name == "clump") return Representation::clump;
+  throw std::invalid_argument("representation '" + name + "': expected polyhedron, sphere or clump");
+}
+
+std::string to_string(Representation r) {
+  switch (r) {
+    case Representation::polyhedron: return "polyhedron";
+    case Representation::sphere: return "sphere";
+    case Representation::clump: return "clump";
+  }
+  return "?";
+}
+
+namespace {
+
+ojson vec(const Vec3& v) { return ojson::array({v.x(), v.y(), v.z()}); }
+
+ojson mat_rows(const Mat3& m) {
+  ojson rows = ojson::array();
+  for (int r = 0; r < 3; ++r) rows.push_back(ojson::array({m(r, 0), m(r, 1), m(r, 2)}));
+  return rows;
+}
+
+ojson parameters_json(const LibraryParameters& p) {
+  ojson j;
+  j["generator"] = p.generator;
+  j["gradation_source"] = p.gradation_source;
+  j["gradation_name"] = p.gradation_name;
+  j["curve_sizes"] = p.curve_sizes;
+  j["curve_passing"] = p.curve_passing;
+  j["min_size"] = p.min_size;
+  j["fines"] = p.fines;
+  j["size_divisor"] = p.size_divisor;
+  j["fine_fraction"] = p.fine_fraction;
+  j["plane_count"] = p.plane_count;
+  j["zeta_set"] = p.zeta_set;
+  j["l_min"] = p.l_min;
+  j["normals"] = p.normals;
+  j["tessellation"] = p.tessellation;
+  j["resolution"] = p.resolution;
+  j["fit"] = p.fit;
+  j["grid_bits"] = p.grid_bits;
+  j["density"] = p.density;
+  j["seed"] = p.seed;
+  j["size_by"] = p.size_by;
+  j["correction"] = p.correction;
+  j["within_class"] = p.within_class;
+  j["clump_spheres"] = p.clump_spheres;
+  j["target_mass"] = p.target_mass;
+  j["solid_volume"] = p.solid_volume;
+  j["box"] = p.box;
+  j["porosity"] = p.porosity;
+  j["paper_factor"] = p.paper_factor;
+  j["paper_p"] = p.paper_p;
+  j["sieve_directions"] = p.sieve_directions;
+  return j;
+}
+
+ojson particle_json(const LibraryParticle& q, Representation rep) {
+  ojson j;
+  j["id"] = q.id;
+  j["class"] = q.size_class;
+  j["seed"] = q.seed;
+  j["drawn_size"] = q.drawn_size;
+  j["radius"] = q.radius;
+  j["volume"] = q.volume;
+  j["mass"] = q.mass;
+  j["centroid"] = vec(q.centroid);
+  j["principal_moments"] = vec(q.principal_moments);
+  j["principal_axes"] = mat_rows(q.principal_axes);
+  const ShapeDescriptors& d = q.descriptors;
+  j["descriptors"] = {{"volume", d.volume},
+                      {"surface_area", d.surface_area},
+                      {"equivalent_diameter", d.equivalent_diameter},
+                      {"sieve_size", d.sieve_size},
+                      {"box", {d.box.long_dim, d.box.intermediate_dim, d.box.short_dim}},
+                      {"sphericity", d.sphericity},
+                      {"zingg", to_string(d.zingg)},
+                      {"needle", d.needle},
+                      {"flaky", d.flaky}};
+  if (rep != Representation::sphere) {
+    j["effective_cuts"] = q.effective_cuts;
+    j["uncut_volume"] = q.uncut_volume;
+    j["curved_volume"] = q.curved_volume;
+    j["ball_volume"] = q.ball_volume;
+    ojson planes = ojson::array();
+    for (const CuttingPlane& c : q.planes) planes.push_back({c.normal.x(), c.normal.y(), c.normal.z(), c.zeta});
+    j["planes"] = planes;
+    ojson verts = ojson::array();
+    for (const Vec3& v : q.shape.vertices) verts.push_back(vec(v));
+    j["vertices"] = verts;
+    ojson faces = ojson::array();
+    for (std::size_t f = 0; f < q.shape.face_count(); ++f) {
+      ojson face = ojson::array();
+      for (std::uint32_t v : q.shape.face(f)) face.push_back(v);
+      faces.push_back(face);
+    }
+    j["faces"] = faces;
+  }
+  if (rep == Representation::clump) {
+    ojson members = ojson::array();
+    for (const ClumpSphere& s : q.clump) members.push_back({s.centre.x(), s.centre.y(), s.centre.z(), s.radius});
+    j["clump"] = members;
+    j["clump_coverage"] = q.clump_coverage;
+  }
+  return j;
+}
+
+}  // namespace
+
+void write_library(const ParticleLibrary& lib, std::ostream& out) {
+  auto field = [&](const char* key, const ojson& value) { out << ojson(key).dump() << ": " << value.dump() << ",\n"; };
+  out << "{\n";
+  field("format", kLibraryFormat);
+  field("version", lib.version);
+  field("representation", to_string(lib.representation));
+  field("units", {{"length", "m"},
+                  {"mass", "kg"},
+                  {"volume", "m^3"},
+                  {"density", "kg/m^3"},
+                  {"principal_moments", "m^5 per unit density (times density: kg m^2)"}});
+  field("summary", lib.summary);
+  field("parameters", parameters_json(lib.parameters));
+  ojson classes = ojson::array();
+  for (const LibraryClass& c : lib.classes)
+    classes.push_back({{"upper", c.upper},
+                       {"lower", c.lower},
+                       {"fraction", c.fraction},
+                       {"target_mass", c.target_mass},
+                       {"achieved_mass", c.achieved_mass},
+                       {"count", c.count}});
+  field("classes", classes);
+  out << "\"particles\": [";
+  for (std::size_t i = 0; i < lib.particles.size(); ++i)
+    out << (i ? ",\n" : "\n") << particle_json(lib.particles[i], lib.representation).dump();
+  out << "\n]\n}\n";
+}
+
+void write_library_file(const ParticleLibrary& lib, const std::string& path) {
+  AtomicFile file(path);
+  write_library(lib, file.stream());
+  file.commit();
+}
+
+}  // namespace polydem
