@@ -14,6 +14,7 @@
 #include <map>
 #include <numeric>
 #include <stdexcept>
+#include <array>
 #include <tuple>
 #include <unordered_map>
 
@@ -23,25 +24,30 @@ namespace {
 using EKernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using HullMesh = CGAL::Surface_mesh<EKernel::Point_3>;
 
-/// Union-find over faces.
-struct DisjointSets {
-  std::vector<int> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  }
-  void unite(int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
+/// Point k (0..2) of a triangle of the mesh.
+const EKernel::Point_3& pts_of(const HullMesh& mesh, HullMesh::Face_index f, int k) {
+  auto h = mesh.halfedge(f);
+  for (int i = 0; i < k; ++i) h = mesh.next(h);
+  return mesh.point(mesh.target(h));
+}
 
 /// Puts a polyhedron in a canonical numbering that depends only on its
 /// geometry: vertices in lexicographic order of coordinates, each face loop
 /// starting at its smallest vertex, faces sorted. CGAL's hull order depends on
 /// internal random state; this makes the output reproducible.
 void canonicalize(std::vector<Vec3>& vertices, std::vector<std::vector<int>>& faces) {
+  // Vertices inside a merged face belong to no face loop: drop them.
+  std::vector<char> used(vertices.size(), 0);
+  for (const auto& f : faces)
+    for (int v : f) used[v] = 1;
+  std::vector<int> compact(vertices.size(), -1);
+  std::vector<Vec3> kept;
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    if (used[i]) compact[i] = static_cast<int>(kept.size()), kept.push_back(vertices[i]);
+  for (auto& f : faces)
+    for (int& v : f) v = compact[v];
+  vertices = std::move(kept);
+
   std::vector<int> order(vertices.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
@@ -61,10 +67,6 @@ void canonicalize(std::vector<Vec3>& vertices, std::vector<std::vector<int>>& fa
 
 }  // namespace
 
-/// Convex hull of points as polygonal faces: triangles of the CGAL hull (exact
-/// predicates on the double input) merged with their neighbours when the
-/// neighbour's far vertex is within `plane_tolerance` of the triangle's plane
-/// (0: exactly coplanar, decided by an exact orientation predicate).
 void hull_faces(std::span<const Vec3> points, double plane_tolerance, std::vector<Vec3>& out_vertices,
                 std::vector<std::vector<int>>& out_faces) {
   std::vector<EKernel::Point_3> pts;
@@ -91,36 +93,68 @@ void hull_faces(std::span<const Vec3> points, double plane_tolerance, std::vecto
   int nf = 0;
   for (auto f : mesh.faces()) findex[f.idx()] = nf++;
 
-  DisjointSets groups(nf);
-  for (auto e : mesh.edges()) {
-    const auto h = mesh.halfedge(e);
-    const auto o = mesh.opposite(h);
-    const auto& a = mesh.point(mesh.source(h));
-    const auto& b = mesh.point(mesh.target(h));
-    const auto& c = mesh.point(mesh.target(mesh.next(h)));
-    const auto& d = mesh.point(mesh.target(mesh.next(o)));
-    bool merge;
-    if (plane_tolerance <= 0.0) {
-      merge = CGAL::coplanar(a, b, c, d);
-    } else {
-      const Vec3 pa(a.x(), a.y(), a.z()), pb(b.x(), b.y(), b.z()), pc(c.x(), c.y(), c.z()),
-          pd(d.x(), d.y(), d.z());
-      const Vec3 n = (pb - pa).cross(pc - pa);
-      const Vec3 m = (pa - pb).cross(pd - pb);
-      const double nn = n.norm(), mn = m.norm();
-      merge = CGAL::coplanar(a, b, c, d) ||
-              (nn > 0 && mn > 0 && std::abs(n.dot(pd - pa)) / nn <= plane_tolerance &&
-               std::abs(m.dot(pc - pb)) / mn <= plane_tolerance);
+  // Region growing from seed triangles taken in a canonical (geometric) order:
+  // a neighbour joins when all its vertices lie on the seed's plane (exactly,
+  // or within plane_tolerance), so a merged face never drifts from its plane.
+  std::vector<HullMesh::Face_index> faces;
+  std::vector<std::array<int, 3>> tri(nf);
+  for (auto f : mesh.faces()) {
+    faces.push_back(f);
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) tri[findex[f.idx()]][k++] = vindex[v.idx()];
+  }
+  std::vector<int> seed_order(nf);
+  std::iota(seed_order.begin(), seed_order.end(), 0);
+  auto key = [&](int f) {
+    std::array<std::tuple<double, double, double>, 3> k;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3& p = out_vertices[tri[f][i]];
+      k[i] = {p.x(), p.y(), p.z()};
     }
-    if (merge) groups.unite(findex[mesh.face(h).idx()], findex[mesh.face(o).idx()]);
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  std::sort(seed_order.begin(), seed_order.end(), [&](int a, int b) { return key(a) < key(b); });
+  std::vector<int> group(nf, -1);
+  std::vector<int> stack;
+  for (int seed : seed_order) {
+    if (group[seed] >= 0) continue;
+    group[seed] = seed;
+    const auto& s = tri[seed];
+    const EKernel::Point_3& pa = pts_of(mesh, faces[seed], 0);
+    const EKernel::Point_3& pb = pts_of(mesh, faces[seed], 1);
+    const EKernel::Point_3& pc = pts_of(mesh, faces[seed], 2);
+    const Vec3 a = out_vertices[s[0]];
+    Vec3 n = (out_vertices[s[1]] - a).cross(out_vertices[s[2]] - a);
+    n.normalize();
+    auto on_seed_plane = [&](HullMesh::Vertex_index v) {
+      if (CGAL::coplanar(pa, pb, pc, mesh.point(v))) return true;
+      return plane_tolerance > 0.0 && std::abs(n.dot(out_vertices[vindex[v.idx()]] - a)) <= plane_tolerance;
+    };
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const int f = stack.back();
+      stack.pop_back();
+      for (auto h : CGAL::halfedges_around_face(mesh.halfedge(faces[f]), mesh)) {
+        const auto g = mesh.face(mesh.opposite(h));
+        const int gi = findex[g.idx()];
+        if (group[gi] >= 0) continue;
+        bool ok = true;
+        for (auto v : CGAL::vertices_around_face(mesh.halfedge(g), mesh)) ok = ok && on_seed_plane(v);
+        if (ok) {
+          group[gi] = seed;
+          stack.push_back(gi);
+        }
+      }
+    }
   }
 
   // Boundary half-edges of each group, chained into one CCW loop per group.
   std::map<int, std::unordered_map<int, int>> next_in_group;  // group -> (from -> to)
   for (auto h : mesh.halfedges()) {
     if (mesh.is_border(h)) continue;
-    const int g = groups.find(findex[mesh.face(h).idx()]);
-    const int go = groups.find(findex[mesh.face(mesh.opposite(h)).idx()]);
+    const int g = group[findex[mesh.face(h).idx()]];
+    const int go = group[findex[mesh.face(mesh.opposite(h)).idx()]];
     if (g == go) continue;
     next_in_group[g][vindex[mesh.source(h).idx()]] = vindex[mesh.target(h).idx()];
   }

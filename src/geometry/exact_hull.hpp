@@ -8,9 +8,10 @@
 namespace polydem::detail {
 
 /// Hull of `points` (exact predicates on the doubles as given): vertices and
-/// CCW-outward polygonal faces. Adjacent hull triangles are merged when exactly
-/// coplanar, or when each one's far vertex lies within `plane_tolerance` [m] of
-/// the other's plane. Numbering is canonical (lexicographic vertex order).
+/// CCW-outward polygonal faces. Hull triangles are grown into faces from seed
+/// triangles (in a canonical order): a neighbour joins when all its vertices
+/// lie on the seed's plane, exactly or within `plane_tolerance` [m]. Numbering
+/// is canonical (lexicographic vertex order).
 /// Throws std::invalid_argument if the points are not full-dimensional.
 void hull_faces(std::span<const Vec3> points, double plane_tolerance, std::vector<Vec3>& vertices,
                 std::vector<std::vector<int>>& faces);

@@ -236,3 +236,49 @@ TEST(CutSpec, RejectsBadValues) {
   s.l_min = -0.1;
   EXPECT_THROW(validate(s), std::invalid_argument);
 }
+
+TEST(CutParticle, ManyNearlyParallelPlanes) {
+  // Ten planes whose normals differ by ~1e-9 rad and offsets by ~1e-12 R:
+  // slivers and near-coincident vertices that the clean-up must weld.
+  SphereSpec sphere{SphereTessellation::icosphere, 3, SphereFit::inscribed};
+  ExactPolyhedron p = ExactPolyhedron::hull(sphere_points(sphere, 1.0));
+  const ExactPolyhedron uncut = p;
+  for (int k = 0; k < 10; ++k) {
+    const Vec3 n = Vec3(0.48, 0.6, 0.64 + 1e-9 * k).normalized();
+    p.clip({n, 0.55 + 1e-12 * k});
+  }
+  ASSERT_TRUE(p.is_valid_exact());
+  const MassProperties m = p.mass_properties();
+  ShapeConversionReport rep;
+  const ConvexShape s = p.to_convex_shape(m, {}, &rep);
+  std::string why;
+  EXPECT_TRUE(s.is_valid(&why)) << why;
+  EXPECT_LT(rep.shape_vertices, rep.exact_vertices) << "near-coincident vertices should be welded";
+  EXPECT_LT(std::abs(rep.relative_volume_change), 1e-8);
+  // The exact volume is bracketed by the single cuts at the extreme offsets.
+  ExactPolyhedron a = uncut, b = uncut;
+  a.clip({Vec3(0.48, 0.6, 0.64).normalized(), 0.55});
+  b.clip({Vec3(0.48, 0.6, 0.64 + 9e-9).normalized(), 0.55});
+  EXPECT_LE(m.volume, std::max(a.mass_properties().volume, b.mass_properties().volume));
+}
+
+TEST(CutParticle, PlaneThroughExistingVertexAndEdge) {
+  // A cut exactly through vertices of the polyhedron (sign 0 cases).
+  const std::vector<Vec3> cube = {{-1, -1, -1}, {1, -1, -1}, {-1, 1, -1}, {1, 1, -1},
+                                  {-1, -1, 1},  {1, -1, 1},  {-1, 1, 1},  {1, 1, 1}};
+  ExactPolyhedron p = ExactPolyhedron::hull(cube);
+  // x + y <= 0 passes through the edge x = y = ... diagonal vertices: halves the cube.
+  ASSERT_TRUE(p.clip({Vec3(1, 1, 0), 0.0}));
+  EXPECT_TRUE(p.is_valid_exact());
+  EXPECT_EQ(p.mass_properties().volume, 4.0);
+  EXPECT_EQ(p.face_count(), 5u);
+  // Through three vertices: x + y + z <= 1 cuts off the tetrahedron at (1,1,1).
+  ExactPolyhedron q = ExactPolyhedron::hull(cube);
+  ASSERT_TRUE(q.clip({Vec3(1, 1, 1), 1.0}));
+  EXPECT_EQ(q.mass_properties().volume, 8.0 - 8.0 / 6.0);
+  // A plane touching only a vertex or a face does not cut.
+  ExactPolyhedron r = ExactPolyhedron::hull(cube);
+  EXPECT_FALSE(r.clip({Vec3(1, 1, 1), 3.0}));
+  EXPECT_FALSE(r.clip({Vec3(0, 0, 1), 1.0}));
+  EXPECT_THROW(r.clip({Vec3(0, 0, 1), -1.0}), std::domain_error);
+}

@@ -54,9 +54,9 @@ struct ConvexShape {
   /// Surface area [m^2].
   double surface_area() const;
 
-  /// Convex hull of `points` (CGAL, exact predicates) with adjacent hull
-  /// triangles merged into polygonal faces when they are exactly coplanar or
-  /// within `plane_tolerance` [m] of each other's plane. Vertices are used as
+  /// Convex hull of `points` (CGAL, exact predicates) with hull triangles
+  /// merged into polygonal faces when all their vertices lie on a seed
+  /// triangle's plane, exactly or within `plane_tolerance` [m]. Vertices are used as
   /// given (no frame change). Throws std::invalid_argument for degenerate input.
   static ConvexShape from_points(std::span<const Vec3> points, double plane_tolerance = 0.0);
 };
