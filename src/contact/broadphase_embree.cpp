@@ -3,9 +3,25 @@
 
 #include <embree3/rtcore.h>
 
+#include <atomic>
 #include <stdexcept>
 
 namespace polydem {
+
+namespace {
+
+// Every query gets a process-wide unique number, so that a thread can cache
+// its key buffer for the current query without an enumerable_thread_specific
+// lookup per callback batch.
+std::atomic<std::uint64_t> query_counter{0};
+
+struct ThreadKeys {
+  std::uint64_t query = 0;
+  std::vector<std::uint64_t>* keys = nullptr;
+};
+thread_local ThreadKeys thread_keys;
+
+}  // namespace
 
 struct EmbreeCallbacks {
   // Called by Embree on any error; exceptions must not cross Embree's C
@@ -35,14 +51,27 @@ struct EmbreeCallbacks {
   static void collide(void* user, RTCCollision* collisions, unsigned int count) {
     auto* self = static_cast<EmbreeBvh*>(user);
     const FloatBox* boxes = self->boxes_.data();
-    std::vector<std::uint64_t>* keys = nullptr;
+    ThreadKeys& local = thread_keys;
+    if (local.query != self->query_) local = {self->query_, &self->keys_.local()};
+    std::vector<std::uint64_t>& keys = *local.keys;
+    // Branch-free filter: the a < b test is a coin flip and most candidates
+    // fail the overlap test, so branches would mispredict. Write every key,
+    // keep the ones that pass.
+    std::size_t size = keys.size();
+    keys.resize(size + count);
+    std::uint64_t* out = keys.data();
     for (unsigned int c = 0; c < count; ++c) {
       const std::uint32_t a = collisions[c].primID0;
       const std::uint32_t b = collisions[c].primID1;
-      if (a >= b || !overlaps(boxes[a], boxes[b])) continue;
-      if (keys == nullptr) keys = &self->keys_.local();
-      keys->push_back((std::uint64_t{a} << 32) | b);
+      const FloatBox& p = boxes[a];
+      const FloatBox& q = boxes[b];
+      const bool keep = (a < b) & (p.lower[0] <= q.upper[0]) & (q.lower[0] <= p.upper[0]) &
+                        (p.lower[1] <= q.upper[1]) & (q.lower[1] <= p.upper[1]) &
+                        (p.lower[2] <= q.upper[2]) & (q.lower[2] <= p.upper[2]);
+      out[size] = (std::uint64_t{a} << 32) | b;
+      size += keep;
     }
+    keys.resize(size);
   }
 };
 
@@ -107,6 +136,7 @@ void EmbreeBvh::refit() {
 void EmbreeBvh::find_pairs(std::vector<BodyPair>& out) {
   if (!scene_) throw std::logic_error("EmbreeBvh::find_pairs before build");
   for (auto& k : keys_) k.clear();
+  query_ = ++query_counter;
   if (boxes_.size() >= 2) rtcCollide(scene_, scene_, &EmbreeCallbacks::collide, this);
   check("find_pairs");
   chunks_.clear();

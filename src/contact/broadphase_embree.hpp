@@ -45,6 +45,7 @@ class EmbreeBvh {
   RTCGeometryTy* geometry_ = nullptr;
   std::span<const FloatBox> boxes_;
   std::string first_error_;
+  std::uint64_t query_ = 0;  // unique id of the running find_pairs()
   tbb::enumerable_thread_specific<std::vector<std::uint64_t>> keys_;
   std::vector<std::span<const std::uint64_t>> chunks_;
   PairSorter sorter_;
