@@ -4,3 +4,10 @@ foreach(src ${POLYDEM_BENCHES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE polydem benchmark::benchmark)
 endforeach()
+
+# libccd is a peer in the narrowphase benchmark only (optional).
+find_library(CCD_LIB ccd)
+if(CCD_LIB AND TARGET bench_narrowphase)
+  target_link_libraries(bench_narrowphase PRIVATE ${CCD_LIB})
+  target_compile_definitions(bench_narrowphase PRIVATE POLYDEM_HAVE_LIBCCD=1)
+endif()

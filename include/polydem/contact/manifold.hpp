@@ -1,0 +1,47 @@
+#pragma once
+// Contact manifold for face-face and edge-face contacts of two polyhedra.
+//
+// From a penetrating ConvexContact (its normal), the reference face is the face
+// of A or B whose outward normal is most aligned with the contact normal (A's
+// face with +normal, B's with -normal), the incident face the other body's most
+// anti-aligned face. The incident face is clipped against the reference face's
+// side planes (Sutherland-Hodgman) and the points below the reference plane are
+// kept, then reduced to at most four that span the largest area and include the
+// deepest. A flat face resting on another thus gets its corner points and
+// their individual depths (the right torque). Other contacts (vertex or
+// edge-edge) get the single witness point.
+#include <cstdint>
+
+#include "polydem/contact/convex_contact.hpp"
+
+namespace polydem {
+
+struct ManifoldPoint {
+  Vec3 position = Vec3::Zero();  ///< world [m]: on the incident face
+  double depth = 0.0;            ///< [m] below the reference face along its normal (> 0: penetrating)
+};
+
+struct ContactManifold {
+  static constexpr int kMaxPoints = 4;
+  ManifoldPoint points[kMaxPoints];
+  int count = 0;
+  Vec3 normal = Vec3::UnitX();   ///< world, unit, from A to B (the contact's normal)
+  bool clipped = false;          ///< points from face clipping (else the single witness point)
+  bool reference_on_a = true;
+  std::uint32_t reference_face = 0, incident_face = 0;
+};
+
+struct ManifoldSettings {
+  /// A face is used as reference when cos(angle to the normal) >= this.
+  double face_alignment = 0.9998;  // about 1.1 degrees
+  /// Clipped points up to this far above the reference plane are kept [m]
+  /// (with their negative depth), for speculative contacts.
+  double margin = 0.0;
+};
+
+/// Manifold of a contact found by collide() for the same shapes and poses.
+/// No heap allocation.
+ContactManifold contact_manifold(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
+                                 const ConvexContact& contact, const ManifoldSettings& settings = {});
+
+}  // namespace polydem

@@ -1,0 +1,43 @@
+#pragma once
+// Exact-overlap mode: the intersection polyhedron of two convex polyhedra in
+// double precision, for the volume-based (energy-conserving) contact family.
+//
+// A is clipped by every face plane of B (Sutherland-Hodgman per face, with a
+// cap polygon per cutting plane). The volume and centroid follow from the
+// divergence theorem about the mean vertex; rounding is the only error (the
+// tests hold it to ~1e-12 relative against exact rational arithmetic for
+// overlaps that are not vanishingly thin).
+#include <vector>
+
+#include "polydem/contact/support.hpp"
+
+namespace polydem {
+
+/// Reusable memory for exact_overlap (grows to the largest pair, then stays).
+struct OverlapWorkspace {
+  struct Buffers;
+  OverlapWorkspace();
+  ~OverlapWorkspace();
+  OverlapWorkspace(const OverlapWorkspace&) = delete;
+  OverlapWorkspace& operator=(const OverlapWorkspace&) = delete;
+  Buffers* buffers;
+};
+
+struct OverlapResult {
+  bool overlapping = false;
+  double volume = 0.0;            ///< [m^3]
+  Vec3 centroid = Vec3::Zero();   ///< world [m]
+  /// Unit contact normal from A to B: direction of the area vector of the part
+  /// of the intersection surface that is A's boundary (equal and opposite to
+  /// B's part). Zero when not overlapping.
+  Vec3 normal = Vec3::Zero();
+  /// |area vector| [m^2]: the projected area of the intersection surface
+  /// along the normal (the "contact area" of volume-based models).
+  double area = 0.0;
+  int face_count = 0;             ///< faces of the intersection polyhedron
+};
+
+OverlapResult exact_overlap(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
+                            OverlapWorkspace& ws);
+
+}  // namespace polydem

@@ -1,0 +1,43 @@
+#include "polydem/contact/overlap.hpp"
+
+#include "polyhedron_clip.hpp"
+
+namespace polydem {
+
+struct OverlapWorkspace::Buffers {
+  detail::ClipPolyhedron p[2];
+  std::vector<Vec3> cap;
+};
+OverlapWorkspace::OverlapWorkspace() : buffers(new Buffers) {}
+OverlapWorkspace::~OverlapWorkspace() { delete buffers; }
+
+OverlapResult exact_overlap(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
+                            OverlapWorkspace& ws) {
+  OverlapResult r;
+  // Bounding-sphere reject.
+  const double reach = a.bounding_radius + b.bounding_radius;
+  if ((pose_b.position - pose_a.position).squaredNorm() > reach * reach) return r;
+  auto& buf = *ws.buffers;
+  // World coordinates keep the result independent of which body is A.
+  detail::load(a, pose_a.rotation, pose_a.position, 0, buf.p[0]);
+  int cur = 0;
+  for (std::size_t g = 0; g < b.face_count(); ++g) {
+    const Vec3 n = pose_b.rotation * b.face_planes[g].normal;
+    const double off = b.face_planes[g].offset + n.dot(pose_b.position);
+    if (detail::clip(buf.p[cur], n, off, 1, buf.p[1 - cur], buf.cap)) cur = 1 - cur;
+    if (buf.p[cur].empty()) return r;
+  }
+  const detail::ClipPolyhedron& p = buf.p[cur];
+  const detail::Moments m = detail::moments(p);
+  if (!(m.volume > 0)) return r;
+  r.overlapping = true;
+  r.volume = m.volume;
+  r.centroid = m.centroid;
+  const Vec3 s = 0.5 * (m.area_vector[0] - m.area_vector[1]);
+  r.area = s.norm();
+  if (r.area > 0) r.normal = s / r.area;
+  r.face_count = static_cast<int>(p.face_count());
+  return r;
+}
+
+}  // namespace polydem

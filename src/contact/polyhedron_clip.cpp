@@ -1,0 +1,124 @@
+#include "polyhedron_clip.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace polydem::detail {
+
+void load(const ConvexShape& s, const Mat3& R, const Vec3& t, std::uint8_t tag, ClipPolyhedron& out) {
+  out.clear();
+  for (std::size_t f = 0; f < s.face_count(); ++f) {
+    for (std::uint32_t v : s.face(f)) out.points.push_back(R * s.vertices[v] + t);
+    out.offsets.push_back(static_cast<std::uint32_t>(out.points.size()));
+    out.tags.push_back(tag);
+  }
+}
+
+namespace {
+
+// The same edge seen from its two faces must give bit-identical points.
+Vec3 crossing(const Vec3& p, double dp, const Vec3& q, double dq) {
+  const bool swap = std::lexicographical_compare(q.data(), q.data() + 3, p.data(), p.data() + 3);
+  const Vec3& u = swap ? q : p;
+  const Vec3& v = swap ? p : q;
+  const double du = swap ? dq : dp, dv = swap ? dp : dq;
+  return u + (du / (du - dv)) * (v - u);
+}
+
+}  // namespace
+
+bool clip(const ClipPolyhedron& in, const Vec3& n, double offset, std::uint8_t tag, ClipPolyhedron& out,
+          std::vector<Vec3>& cap) {
+  bool any_out = false, any_in = false;
+  for (const Vec3& p : in.points) {
+    const double d = n.dot(p) - offset;
+    any_out |= d > 0;
+    any_in |= d <= 0;
+  }
+  if (!any_out) return false;
+  out.clear();
+  if (!any_in) return true;  // nothing left
+  cap.clear();
+  for (std::size_t f = 0; f < in.face_count(); ++f) {
+    const std::uint32_t b = in.offsets[f], e = in.offsets[f + 1];
+    const std::size_t start = out.points.size();
+    for (std::uint32_t i = b; i < e; ++i) {
+      const Vec3& p = in.points[i];
+      const Vec3& q = in.points[i + 1 == e ? b : i + 1];
+      const double dp = n.dot(p) - offset, dq = n.dot(q) - offset;
+      if (dp <= 0) {
+        out.points.push_back(p);
+        if (dp == 0) cap.push_back(p);
+      }
+      if ((dp < 0 && dq > 0) || (dp > 0 && dq < 0)) {
+        const Vec3 x = crossing(p, dp, q, dq);
+        out.points.push_back(x);
+        cap.push_back(x);
+      }
+    }
+    if (out.points.size() - start >= 3) {
+      out.offsets.push_back(static_cast<std::uint32_t>(out.points.size()));
+      out.tags.push_back(in.tags[f]);
+    } else {
+      out.points.resize(start);
+    }
+  }
+  // Cap: convex hull of the points on the plane (monotone chain in 2D).
+  if (cap.size() >= 3) {
+    const Vec3 u = (std::abs(n.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized();
+    const Vec3 w = n.cross(u);
+    struct P2 { double x, y; int i; };
+    static thread_local std::vector<P2> pts, h;  // capacity reused across calls
+    pts.clear();
+    for (std::size_t i = 0; i < cap.size(); ++i) pts.push_back({cap[i].dot(u), cap[i].dot(w), static_cast<int>(i)});
+    std::sort(pts.begin(), pts.end(), [](const P2& a, const P2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    auto turn = [](const P2& o, const P2& a, const P2& b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); };
+    h.resize(2 * pts.size());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      while (k >= 2 && turn(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+      h[k++] = pts[i];
+    }
+    for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+      while (k >= t && turn(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+      h[k++] = pts[i - 1];
+    }
+    if (k > 1) --k;  // last equals first
+    if (k >= 3) {
+      // (u, w, n) is right-handed, so counter-clockwise in (u, w) is outward along n.
+      for (std::size_t i = 0; i < k; ++i) out.points.push_back(cap[h[i].i]);
+      out.offsets.push_back(static_cast<std::uint32_t>(out.points.size()));
+      out.tags.push_back(tag);
+    }
+  }
+  return true;
+}
+
+Moments moments(const ClipPolyhedron& p) {
+  Moments m;
+  if (p.empty()) return m;
+  Vec3 o = Vec3::Zero();
+  for (const Vec3& x : p.points) o += x;
+  o /= static_cast<double>(p.points.size());
+  double v6 = 0;
+  Vec3 first = Vec3::Zero();
+  for (std::size_t f = 0; f < p.face_count(); ++f) {
+    const std::uint32_t b = p.offsets[f], e = p.offsets[f + 1];
+    const Vec3 a = p.points[b] - o;
+    Vec3 area = Vec3::Zero();
+    for (std::uint32_t i = b + 1; i + 1 < e; ++i) {
+      const Vec3 q = p.points[i] - o, r = p.points[i + 1] - o;
+      const Vec3 c = (q - a).cross(r - a);
+      area += c;
+      const double vol = a.dot(q.cross(r));
+      v6 += vol;
+      first += vol * (a + q + r);
+    }
+    m.area_vector[p.tags[f] & 1] += 0.5 * area;
+  }
+  m.volume = v6 / 6.0;
+  m.centroid = v6 != 0 ? Vec3(o + first / (4.0 * v6)) : o;
+  return m;
+}
+
+}  // namespace polydem::detail
