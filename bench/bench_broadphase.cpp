@@ -143,9 +143,12 @@ void BM_Step(benchmark::State& state) {
 }
 
 void step_args(benchmark::internal::Benchmark* bm) {
+  // Sort-and-sweep at 100k costs about a second per refresh (BM_Rebuild_*),
+  // too slow for 300 steps; it runs up to 10k here.
   for (int method : {0, 1})
     for (long n : {1000, 10000, 100000})
-      for (long skin : {0, 50, 200}) bm->Args({n, skin, method});
+      for (long skin : {0, 50, 200})
+        if (method == 0 || n <= 10000) bm->Args({n, skin, method});
 }
 BENCHMARK(BM_Step)->Apply(step_args)->Iterations(300)->Unit(benchmark::kMillisecond);
 
