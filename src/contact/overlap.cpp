@@ -1,5 +1,7 @@
 #include "polydem/contact/overlap.hpp"
 
+#include <cmath>
+
 #include "polyhedron_clip.hpp"
 
 namespace polydem {
@@ -20,8 +22,18 @@ OverlapResult exact_overlap(const ConvexShape& a, const Pose& pose_a, const Conv
   auto& buf = *ws.buffers;
   // World coordinates keep the result independent of which body is A.
   detail::load(a, pose_a.rotation, pose_a.position, 0, buf.p[0]);
-  int cur = 0;
+  // Clip first by B's face that looks most towards A: for a contact that
+  // leaves a small cap of A, and every later clip is cheap.
+  const Vec3 towards_a = pose_b.direction_to_body(pose_a.position - pose_b.position);
+  std::size_t first = 0;
+  double best = -INFINITY;
   for (std::size_t g = 0; g < b.face_count(); ++g) {
+    const double s = b.face_planes[g].normal.dot(towards_a);
+    if (s > best) best = s, first = g;
+  }
+  int cur = 0;
+  for (std::size_t k = 0; k < b.face_count(); ++k) {
+    const std::size_t g = k == 0 ? first : (k <= first ? k - 1 : k);
     const Vec3 n = pose_b.rotation * b.face_planes[g].normal;
     const double off = b.face_planes[g].offset + n.dot(pose_b.position);
     if (detail::clip(buf.p[cur], n, off, 1, buf.p[1 - cur], buf.cap)) cur = 1 - cur;
