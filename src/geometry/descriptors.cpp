@@ -60,7 +60,7 @@ double min_square_side(const std::vector<Vec2>& hull) {
     const Vec2 d(std::cos(th), std::sin(th));
     return std::max(width(hull, d), width(hull, Vec2(-d.y(), d.x())));
   };
-  const int samples = 48;
+  const int samples = 32;
   const double period = std::numbers::pi / 2;
   int best = 0;
   double best_val = INFINITY;
@@ -72,7 +72,7 @@ double min_square_side(const std::vector<Vec2>& hull) {
   double a = period * (best - 1) / samples, b = period * (best + 1) / samples;
   const double g = (std::sqrt(5.0) - 1) / 2;
   double c = b - g * (b - a), d = a + g * (b - a), fc = side(c), fd = side(d);
-  for (int it = 0; it < 40; ++it) {
+  for (int it = 0; it < 32; ++it) {
     if (fc < fd) b = d, d = c, fd = fc, c = b - g * (b - a), fc = side(c);
     else a = c, c = d, fc = fd, d = a + g * (b - a), fd = side(d);
   }
@@ -153,10 +153,10 @@ double sieve_size(const ConvexShape& s, int directions) {
   double best = c.front().size;
   // Local pattern search from the best few directions.
   const double start_step = 2.0 / std::sqrt(static_cast<double>(directions));
-  for (std::size_t k = 0; k < std::min<std::size_t>(3, c.size()); ++k) {
+  for (std::size_t k = 0; k < std::min<std::size_t>(2, c.size()); ++k) {
     Vec3 u = c[k].u;
     double f = c[k].size;
-    for (double step = start_step; step > 1e-5; step *= 0.5) {
+    for (double step = start_step; step > 2e-5; step *= 0.5) {
       bool improved = true;
       while (improved) {
         improved = false;

@@ -21,7 +21,7 @@ BoxDimensions bounding_box_dimensions(const ConvexShape& shape);
 /// larger width of the particle's projection along u. Found by sampling
 /// `directions` passage directions and refining the best locally; relative
 /// accuracy ~1e-4 (an upper bound on the true minimum).
-double sieve_size(const ConvexShape& shape, int directions = 200);
+double sieve_size(const ConvexShape& shape, int directions = 96);
 
 /// Zingg's classes from p = I/L and q = S/I with the 2/3 thresholds.
 enum class ZinggClass { equant, oblate, prolate, bladed };
