@@ -1,9 +1,11 @@
 // Cost of building one cut particle with exact mass properties.
 //   build/bin/bench_geometry
 #include <benchmark/benchmark.h>
+#include <tbb/parallel_for.h>
 
 #include "polydem/geometry/cut_particle.hpp"
 #include "polydem/geometry/descriptors.hpp"
+#include "polydem/util/random.hpp"
 
 using namespace polydem;
 
@@ -57,6 +59,22 @@ void BM_Descriptors(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(describe(p.shape, p.props.volume));
 }
 BENCHMARK(BM_Descriptors)->Unit(benchmark::kMicrosecond);
+
+/// The target: 10,000 particles (162-vertex icosphere, 3 planes) with
+/// exact properties, built in parallel on all cores (wall time).
+void BM_Library10k(benchmark::State& state) {
+  const ParticleFactory factory(spec_for(SphereTessellation::icosphere, 2, 30, false));
+  const std::size_t n = 10000;
+  std::vector<double> volume(n);
+  for (auto _ : state) {
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+      volume[i] = factory.make(0.01, stream_seed(1, i)).props.volume;
+    });
+    benchmark::DoNotOptimize(volume.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_Library10k)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 

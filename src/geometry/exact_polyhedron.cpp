@@ -541,6 +541,7 @@ bool ExactPolyhedron::is_valid_exact() const {
 ConvexShape ExactPolyhedron::to_convex_shape(const MassProperties& props, const ShapeCleanup& cleanup,
                                              ShapeConversionReport* report, double scale) const {
   std::vector<Vec3> pts = rounded_vertices(props.centroid, props.principal_axes, scale);
+  if (pts.size() < 4) throw std::logic_error("to_convex_shape: fewer than 4 vertices");
   double radius = 0.0;
   for (const Vec3& p : pts) radius = std::max(radius, p.norm());
   // Weld vertices closer than the tolerance (relative to size), keeping the
@@ -557,7 +558,20 @@ ConvexShape ExactPolyhedron::to_convex_shape(const MassProperties& props, const 
       }
     if (!close) kept.push_back(p);
   }
-  ConvexShape shape = ConvexShape::from_points(kept, cleanup.coplanar_tolerance * radius);
+  ConvexShape shape;
+  if (kept.size() == pts.size()) {
+    // Nothing to weld: the exact faces with their vertices rounded are the
+    // shape, unless rounding made a face (a sliver) measurably non-planar or
+    // non-convex, which the re-hull below cleans up.
+    shape.vertices = std::move(pts);
+    for (const auto& f : impl_->faces) {
+      for (int v : f) shape.face_vertices.push_back(static_cast<std::uint32_t>(v));
+      shape.face_offsets.push_back(static_cast<std::uint32_t>(shape.face_vertices.size()));
+    }
+    shape.finalize();
+    if (!shape.is_valid(nullptr, 1e-12)) shape = ConvexShape{};
+  }
+  if (shape.vertices.empty()) shape = ConvexShape::from_points(kept, cleanup.coplanar_tolerance * radius);
   if (report) {
     report->exact_vertices = impl_->vertices.size();
     report->shape_vertices = shape.vertex_count();
