@@ -25,19 +25,26 @@ ClumpFit fit_clump(const ConvexShape& shape, int count, int grid) {
       }
   ClumpFit fit;
   if (pts.empty()) return fit;
-  std::vector<char> covered(pts.size(), 0);
-  std::size_t n_covered = 0;
-  for (int s = 0; s < count && n_covered < pts.size(); ++s) {
+  // gap[i]: distance from sample i to the union of the chosen spheres (< 0 inside).
+  std::vector<double> gap(pts.size(), INFINITY);
+  for (int s = 0; s < count; ++s) {
+    // Score: the inscribed radius, limited to twice the gap, so that a new
+    // sphere overlaps the chosen ones by at most half its radius.
     std::size_t best = pts.size();
-    for (std::size_t i = 0; i < pts.size(); ++i)
-      if (!covered[i] && (best == pts.size() || depth[i] > depth[best])) best = i;
+    double best_score = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (!(gap[i] > 0)) continue;
+      const double score = std::min(depth[i], 2 * gap[i]);
+      if (score > best_score) best_score = score, best = i;
+    }
+    if (best == pts.size()) break;  // every sample covered
     const ClumpSphere sphere{pts[best], depth[best]};
     fit.spheres.push_back(sphere);
-    const double r2 = sphere.radius * sphere.radius;
-    for (std::size_t i = 0; i < pts.size(); ++i)
-      if (!covered[i] && ((pts[i] - sphere.centre).squaredNorm() <= r2 || i == best)) covered[i] = 1, ++n_covered;
+    for (std::size_t i = 0; i < pts.size(); ++i) gap[i] = std::min(gap[i], (pts[i] - sphere.centre).norm() - sphere.radius);
   }
-  fit.coverage = static_cast<double>(n_covered) / pts.size();
+  std::size_t covered = 0;
+  for (double g : gap) covered += g <= 0;
+  fit.coverage = static_cast<double>(covered) / pts.size();
   return fit;
 }
 

@@ -19,11 +19,13 @@ struct ClumpFit {
 };
 
 /// Greedy largest inscribed spheres: the interior is sampled at the cell centres
-/// of a grid x grid x grid lattice over the bounding box; each step takes the
-/// sample point, not yet inside a chosen sphere, farthest from every face, and
-/// adds the sphere of that distance (tangent to the nearest face). Stops after
-/// `count` spheres or when every sample is covered. Deterministic. Requires
-/// count >= 1, grid >= 2 and a valid shape.
+/// of a grid x grid x grid lattice over the bounding box. Each step takes the
+/// uncovered sample x maximising min(depth(x), 2 gap(x)), with depth the
+/// distance to the nearest face and gap the distance to the chosen spheres, and
+/// adds the sphere of radius depth(x) (tangent to the nearest face, inside the
+/// shape, overlapping the others by at most half its radius). The first sphere
+/// is the largest sampled inscribed sphere. Stops after `count` spheres or when
+/// every sample is covered. Deterministic. Requires count >= 1, grid >= 2.
 ClumpFit fit_clump(const ConvexShape& shape, int count, int grid = 20);
 
 }  // namespace polydem

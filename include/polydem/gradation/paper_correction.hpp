@@ -14,7 +14,7 @@ struct PaperCorrection {
   double inflation() const { return 1.0 / (1.0 - p); }
 };
 
-/// Evaluates Eq. 5-13 for `planes` planes of mean cutting ratio `mean_zeta`
+/// Evaluates Eq. 5-13 (geometry/paper_estimate.hpp) for `planes` planes of mean cutting ratio `mean_zeta`
 /// and the correction factor (the paper: 0.8). Eq. 8 as printed gives
 /// S_BCDF = pi R^2 / 2 - 2 S_OFDE, the circular segment beyond the chord at
 /// distance |OF|. Throws std::invalid_argument when p >= 1 (nothing would be
