@@ -1,0 +1,96 @@
+// VTK unit: scene output.
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <stdexcept>
+#include <tuple>
+
+#include "polydem/geometry/sphere_mesh.hpp"
+#include "polydem/io/atomic_file.hpp"
+#include "polydem/io/vtk_scene.hpp"
+
+namespace polydem {
+
+void write_scene_vtp(std::span<const SceneBody> bodies, const ShearBox& box, const Vec3& origin,
+                     const std::string& path) {
+  AtomicFile file(path);
+  const ConvexShape unit_sphere =
+      ConvexShape::from_points(sphere_points({SphereTessellation::icosphere, 2, SphereFit::inscribed}, 1.0));
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> polys, lines;
+  vtkNew<vtkIntArray> poly_ids, poly_classes, poly_parts, line_ids, line_classes, line_parts;
+  for (auto* a : {poly_ids.Get(), line_ids.Get()}) a->SetName("particle_id");
+  for (auto* a : {poly_classes.Get(), line_classes.Get()}) a->SetName("size_class");
+  for (auto* a : {poly_parts.Get(), line_parts.Get()}) a->SetName("part");
+
+  for (const SceneBody& b : bodies) {
+    const ConvexShape& s = b.shape ? *b.shape : unit_sphere;
+    const double k = b.shape ? b.scale : b.scale * b.sphere_radius;
+    const vtkIdType base = points->GetNumberOfPoints();
+    for (const Vec3& v : s.vertices) {
+      const Vec3 x = b.position + b.rotation * (k * v);
+      points->InsertNextPoint(x.x(), x.y(), x.z());
+    }
+    for (std::size_t f = 0; f < s.face_count(); ++f) {
+      const auto fv = s.face(f);
+      polys->InsertNextCell(static_cast<vtkIdType>(fv.size()));
+      for (std::uint32_t v : fv) polys->InsertCellPoint(base + v);
+      poly_ids->InsertNextValue(static_cast<int>(b.id));
+      poly_classes->InsertNextValue(b.size_class);
+      poly_parts->InsertNextValue(0);
+    }
+  }
+  // Box outlines: 12 edges of each half.
+  auto add_box = [&](const Vec3& lo, const Vec3& hi, int part) {
+    const vtkIdType base = points->GetNumberOfPoints();
+    for (int i = 0; i < 8; ++i)
+      points->InsertNextPoint(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+    const int edges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3}, {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+    for (const auto& e : edges) {
+      lines->InsertNextCell(2);
+      lines->InsertCellPoint(base + e[0]);
+      lines->InsertCellPoint(base + e[1]);
+      line_ids->InsertNextValue(-1);
+      line_classes->InsertNextValue(-1);
+      line_parts->InsertNextValue(part);
+    }
+  };
+  const Vec3 lower_hi = origin + Vec3(box.length, box.width, box.lower_height);
+  add_box(origin, lower_hi, 1);
+  const Vec3 upper_lo = origin + Vec3(0, 0, box.lower_height + box.gap);
+  add_box(upper_lo, upper_lo + Vec3(box.length, box.width, box.upper_height), 2);
+
+  // VTK orders cell data as verts, lines, polys: lines first, then polygons.
+  vtkNew<vtkIntArray> ids, classes, parts;
+  ids->SetName("particle_id");
+  classes->SetName("size_class");
+  parts->SetName("part");
+  for (auto [dst, a, b] : {std::tuple{ids.Get(), line_ids.Get(), poly_ids.Get()},
+                           std::tuple{classes.Get(), line_classes.Get(), poly_classes.Get()},
+                           std::tuple{parts.Get(), line_parts.Get(), poly_parts.Get()}}) {
+    for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i) dst->InsertNextValue(a->GetValue(i));
+    for (vtkIdType i = 0; i < b->GetNumberOfTuples(); ++i) dst->InsertNextValue(b->GetValue(i));
+  }
+  vtkNew<vtkPolyData> data;
+  data->SetPoints(points);
+  data->SetLines(lines);
+  data->SetPolys(polys);
+  data->GetCellData()->AddArray(ids);
+  data->GetCellData()->AddArray(classes);
+  data->GetCellData()->AddArray(parts);
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetFileName(file.temp_path().string().c_str());
+  writer->SetInputData(data);
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff();
+  if (writer->Write() != 1) throw std::runtime_error("could not write " + path);
+  file.commit();
+}
+
+}  // namespace polydem

@@ -1,0 +1,55 @@
+// Scene files: defaults, values read, and clear errors for bad input.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "polydem/scenes/shear_test_spec.hpp"
+
+using namespace polydem;
+
+namespace {
+
+std::string write_scene(const std::string& name, const std::string& text) {
+  const std::string path = std::string(POLYDEM_BINARY_DIR) + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string error_of(const std::string& text) {
+  const std::string path = write_scene("bad_scene.toml", text);
+  try {
+    read_shear_test_spec(path);
+  } catch (const std::invalid_argument& e) {
+    std::remove(path.c_str());
+    return e.what();
+  }
+  std::remove(path.c_str());
+  return "";
+}
+
+}  // namespace
+
+TEST(SceneFile, ReadsTheBundledSample) {
+  const ShearTestSpec s = read_shear_test_spec(std::string(POLYDEM_SOURCE_DIR) + "/samples/shear/table1.toml");
+  EXPECT_DOUBLE_EQ(s.box.length, 0.3);
+  EXPECT_DOUBLE_EQ(s.box.height(), 0.2);
+  EXPECT_DOUBLE_EQ(s.material.kn, 1e6);
+  EXPECT_DOUBLE_EQ(s.material.kn_ks, 2.5);
+  EXPECT_DOUBLE_EQ(s.material.friction, 0.4);
+  EXPECT_EQ(s.normal_stress_kpa, (std::vector<double>{50, 100, 150, 200}));
+  EXPECT_DOUBLE_EQ(s.shear_rate, 2e-4);
+  EXPECT_NE(s.library_path.find("out/quickstart/table1.polylib"), std::string::npos);
+}
+
+TEST(SceneFile, ErrorsNameTheKeyAndTheExpectation) {
+  const std::string lib = "[library]\npath = \"x.polylib\"\n";
+  EXPECT_NE(error_of("[box]\nlength = 0.3\n").find("library: missing table"), std::string::npos);
+  EXPECT_NE(error_of(lib + "[box]\nlength = -1\n").find("box.length: value -1 out of range"), std::string::npos);
+  EXPECT_NE(error_of(lib + "[box]\nlenght = 1\n").find("box.lenght: unknown key"), std::string::npos);
+  EXPECT_NE(error_of(lib + "[material]\nkn = \"stiff\"\n").find("material.kn: expected a number"), std::string::npos);
+  EXPECT_NE(error_of(lib + "[test]\nnormal_stress_kpa = [50, -1]\n").find("test.normal_stress_kpa"), std::string::npos);
+  EXPECT_NE(error_of(lib + "[packing]\ninitial_scale = 1.5\n").find("packing.initial_scale"), std::string::npos);
+  EXPECT_NE(error_of("[library\n").find("bad_scene.toml:1"), std::string::npos);
+  EXPECT_THROW(read_shear_test_spec("/nonexistent/scene.toml"), std::invalid_argument);
+}
