@@ -138,7 +138,9 @@ GenerateSettings settings_from(const Options& o) {
   try {
     s.gradation = model_gradation(s.curve, o.min_size_mm * 1e-3, fines, o.scale_from_mm * 1e-3);
   } catch (const GradationError& e) {
-    throw cli::InputError(o.gradation + ": " + e.what());
+    const std::string opt = fines == FineTreatment::scale ? "--min-size " + fmt(o.min_size_mm) + " --fines scale"
+                                                          : "--min-size " + fmt(o.min_size_mm);
+    throw cli::InputError(opt + ": " + o.gradation + ": " + e.what());
   }
 
   // Amount.

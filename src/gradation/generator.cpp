@@ -294,7 +294,6 @@ GeneratedLibrary generate_library(const GenerateSettings& s) {
       p.radius = k.drawn / 2;
       p.principal_moments = Vec3::Constant(0.4 * p.radius * p.radius * k.volume);
       p.descriptors = sphere_descriptors(k.drawn);
-      p.ball_volume = p.uncut_volume = p.curved_volume = k.volume;
     } else {
       if (!k.has_descriptors) k.descriptors = describe(k.cut.shape, k.cut.props.volume);
       classify_needle_flaky(k.descriptors, 0.5 * (b.lower + b.upper));

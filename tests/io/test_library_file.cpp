@@ -1,0 +1,281 @@
+// The library file: exact round trip of every stored number, and rejection of
+// corrupt files with messages naming the file, the particle and the problem.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "fixtures.hpp"
+#include "polydem/io/library.hpp"
+
+using namespace polydem;
+using nlohmann::json;
+
+namespace {
+
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+#define EXPECT_SAME(a, b) EXPECT_TRUE(same((a), (b))) << #a << ": " << (a) << " vs " << (b)
+
+void expect_same_vec(const Vec3& a, const Vec3& b) {
+  for (int i = 0; i < 3; ++i) EXPECT_SAME(a[i], b[i]);
+}
+
+void expect_same_vector(const std::vector<double>& a, const std::vector<double>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_SAME(a[i], b[i]);
+}
+
+void expect_identical(const ParticleLibrary& a, const ParticleLibrary& b) {
+  EXPECT_EQ(a.version, b.version);
+  EXPECT_EQ(a.representation, b.representation);
+  EXPECT_EQ(a.summary, b.summary);
+  const LibraryParameters &p = a.parameters, &q = b.parameters;
+  EXPECT_EQ(p.generator, q.generator);
+  EXPECT_EQ(p.gradation_source, q.gradation_source);
+  EXPECT_EQ(p.gradation_name, q.gradation_name);
+  expect_same_vector(p.curve_sizes, q.curve_sizes);
+  expect_same_vector(p.curve_passing, q.curve_passing);
+  EXPECT_SAME(p.min_size, q.min_size);
+  EXPECT_EQ(p.fines, q.fines);
+  EXPECT_SAME(p.size_divisor, q.size_divisor);
+  EXPECT_SAME(p.fine_fraction, q.fine_fraction);
+  EXPECT_EQ(p.plane_count, q.plane_count);
+  expect_same_vector(p.zeta_set, q.zeta_set);
+  EXPECT_SAME(p.l_min, q.l_min);
+  EXPECT_EQ(p.normals, q.normals);
+  EXPECT_EQ(p.tessellation, q.tessellation);
+  EXPECT_EQ(p.resolution, q.resolution);
+  EXPECT_EQ(p.fit, q.fit);
+  EXPECT_EQ(p.grid_bits, q.grid_bits);
+  EXPECT_SAME(p.density, q.density);
+  EXPECT_EQ(p.seed, q.seed);
+  EXPECT_EQ(p.size_by, q.size_by);
+  EXPECT_EQ(p.correction, q.correction);
+  EXPECT_EQ(p.within_class, q.within_class);
+  EXPECT_EQ(p.clump_spheres, q.clump_spheres);
+  EXPECT_SAME(p.target_mass, q.target_mass);
+  EXPECT_SAME(p.solid_volume, q.solid_volume);
+  expect_same_vector(p.box, q.box);
+  EXPECT_SAME(p.porosity, q.porosity);
+  EXPECT_SAME(p.paper_factor, q.paper_factor);
+  EXPECT_SAME(p.paper_p, q.paper_p);
+  EXPECT_EQ(p.sieve_directions, q.sieve_directions);
+  ASSERT_EQ(a.classes.size(), b.classes.size());
+  for (std::size_t c = 0; c < a.classes.size(); ++c) {
+    EXPECT_SAME(a.classes[c].upper, b.classes[c].upper);
+    EXPECT_SAME(a.classes[c].lower, b.classes[c].lower);
+    EXPECT_SAME(a.classes[c].fraction, b.classes[c].fraction);
+    EXPECT_SAME(a.classes[c].target_mass, b.classes[c].target_mass);
+    EXPECT_SAME(a.classes[c].achieved_mass, b.classes[c].achieved_mass);
+    EXPECT_EQ(a.classes[c].count, b.classes[c].count);
+  }
+  ASSERT_EQ(a.particles.size(), b.particles.size());
+  for (std::size_t i = 0; i < a.particles.size(); ++i) {
+    SCOPED_TRACE("particle " + std::to_string(i));
+    const LibraryParticle &x = a.particles[i], &y = b.particles[i];
+    EXPECT_EQ(x.id, y.id);
+    EXPECT_EQ(x.size_class, y.size_class);
+    EXPECT_EQ(x.seed, y.seed);
+    EXPECT_SAME(x.drawn_size, y.drawn_size);
+    EXPECT_SAME(x.radius, y.radius);
+    EXPECT_SAME(x.volume, y.volume);
+    EXPECT_SAME(x.mass, y.mass);
+    expect_same_vec(x.centroid, y.centroid);
+    expect_same_vec(x.principal_moments, y.principal_moments);
+    for (int r = 0; r < 3; ++r) expect_same_vec(x.principal_axes.row(r).transpose(), y.principal_axes.row(r).transpose());
+    ASSERT_EQ(x.shape.vertices.size(), y.shape.vertices.size());
+    for (std::size_t v = 0; v < x.shape.vertices.size(); ++v) expect_same_vec(x.shape.vertices[v], y.shape.vertices[v]);
+    EXPECT_EQ(x.shape.face_offsets, y.shape.face_offsets);
+    EXPECT_EQ(x.shape.face_vertices, y.shape.face_vertices);
+    ASSERT_EQ(x.planes.size(), y.planes.size());
+    for (std::size_t k = 0; k < x.planes.size(); ++k) {
+      expect_same_vec(x.planes[k].normal, y.planes[k].normal);
+      EXPECT_SAME(x.planes[k].zeta, y.planes[k].zeta);
+    }
+    EXPECT_EQ(x.effective_cuts, y.effective_cuts);
+    EXPECT_SAME(x.uncut_volume, y.uncut_volume);
+    EXPECT_SAME(x.curved_volume, y.curved_volume);
+    EXPECT_SAME(x.ball_volume, y.ball_volume);
+    const ShapeDescriptors &d = x.descriptors, &e = y.descriptors;
+    EXPECT_SAME(d.volume, e.volume);
+    EXPECT_SAME(d.surface_area, e.surface_area);
+    EXPECT_SAME(d.equivalent_diameter, e.equivalent_diameter);
+    EXPECT_SAME(d.sieve_size, e.sieve_size);
+    EXPECT_SAME(d.box.long_dim, e.box.long_dim);
+    EXPECT_SAME(d.box.intermediate_dim, e.box.intermediate_dim);
+    EXPECT_SAME(d.box.short_dim, e.box.short_dim);
+    EXPECT_SAME(d.sphericity, e.sphericity);
+    EXPECT_EQ(d.zingg, e.zingg);
+    EXPECT_EQ(d.needle, e.needle);
+    EXPECT_EQ(d.flaky, e.flaky);
+    ASSERT_EQ(x.clump.size(), y.clump.size());
+    for (std::size_t k = 0; k < x.clump.size(); ++k) {
+      expect_same_vec(x.clump[k].centre, y.clump[k].centre);
+      EXPECT_SAME(x.clump[k].radius, y.clump[k].radius);
+    }
+    EXPECT_SAME(x.clump_coverage, y.clump_coverage);
+  }
+}
+
+std::string text_of(const ParticleLibrary& lib) {
+  std::ostringstream os;
+  write_library(lib, os);
+  return os.str();
+}
+
+std::string load_error(const std::string& text) {
+  std::istringstream in(text);
+  try {
+    read_library(in, "corrupt.polylib");
+  } catch (const LibraryError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string dump_error(const json& j) { return load_error(j.dump()); }
+
+#define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << (text)
+
+}  // namespace
+
+class LibraryRoundTrip : public ::testing::TestWithParam<Representation> {};
+
+TEST_P(LibraryRoundTrip, EveryNumberExactly) {
+  ParticleLibrary lib = test::cached_library(GetParam()).library;
+  ASSERT_GT(lib.particles.size(), 3u);
+  // Awkward doubles where the format allows any finite value.
+  lib.parameters.l_min = 0.1 + 0.2;
+  lib.parameters.paper_factor = std::numeric_limits<double>::denorm_min();
+  lib.parameters.size_divisor = 1.0 / 3.0;
+  lib.parameters.fine_fraction = -0.0;
+  lib.particles[0].descriptors.sphericity = 1e308;
+  lib.particles[1].centroid.x() = std::nextafter(1.0, 2.0);
+  const std::string text = text_of(lib);
+  std::istringstream in(text);
+  const ParticleLibrary back = read_library(in, "memory");
+  expect_identical(lib, back);
+  EXPECT_TRUE(std::signbit(back.parameters.fine_fraction));
+  EXPECT_EQ(text_of(back), text);  // and writing again gives the same bytes
+}
+
+INSTANTIATE_TEST_SUITE_P(Representations, LibraryRoundTrip,
+                         ::testing::Values(Representation::polyhedron, Representation::sphere, Representation::clump));
+
+TEST(LibraryFile, WrittenAtomicallyAndReadBack) {
+  const auto dir = test::scratch_dir("roundtrip");
+  const std::string path = (dir / "lib.polylib").string();
+  const ParticleLibrary& lib = test::cached_library(Representation::polyhedron).library;
+  write_library_file(lib, path);
+  expect_identical(lib, read_library_file(path));
+  // Only the file itself: no temporary left next to it.
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    ++files;
+    EXPECT_EQ(e.path().filename(), "lib.polylib");
+  }
+  EXPECT_EQ(files, 1);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(LibraryFile, RejectsCorruptFiles) {
+  const std::string good = text_of(test::cached_library(Representation::polyhedron).library);
+  const json doc = json::parse(good);
+  std::string e;
+
+  e = load_error(good.substr(0, good.size() / 2));
+  EXPECT_HAS(e, "corrupt.polylib");
+  EXPECT_HAS(e, "not valid JSON");
+
+  e = load_error("");
+  EXPECT_HAS(e, "not valid JSON");
+
+  json j = doc;
+  j["version"] = 2;
+  e = dump_error(j);
+  EXPECT_HAS(e, "version 2 is not supported");
+
+  j = doc;
+  j["format"] = "something-else";
+  EXPECT_HAS(dump_error(j), "not a polydem particle library");
+
+  j = doc;
+  j["particles"][2]["vertices"][3][1] = std::nan("");  // written as null
+  e = dump_error(j);
+  EXPECT_HAS(e, "corrupt.polylib: particle 2: vertices[3][1]: expected a finite number");
+
+  // A literal NaN token is not JSON at all.
+  std::string text = good;
+  const std::string key = "\"volume\":";
+  text.replace(text.find(key) + key.size(), 1, "NaN,\"x\":0");
+  EXPECT_HAS(load_error(text), "not valid JSON");
+
+  j = doc;
+  j["particles"][1]["volume"] = 1e300 * 1e10;  // infinity, written as null
+  EXPECT_HAS(dump_error(j), "particle 1: volume: expected a finite number");
+
+  // Inward faces: every face reversed.
+  j = doc;
+  for (auto& f : j["particles"][0]["faces"]) std::reverse(f.begin(), f.end());
+  e = dump_error(j);
+  EXPECT_HAS(e, "particle 0:");
+  EXPECT_HAS(e, "oriented inward");
+
+  // Non-convex: faces fanned into triangles (still planar), then one vertex
+  // pushed towards the centroid, denting the surface.
+  j = doc;
+  {
+    json& p = j["particles"][3];
+    json tris = json::array();
+    for (const auto& f : p["faces"])
+      for (std::size_t k = 1; k + 1 < f.size(); ++k) tris.push_back({f[0], f[k], f[k + 1]});
+    p["faces"] = tris;
+    for (int a = 0; a < 3; ++a) p["vertices"][0][a] = 0.3 * p["vertices"][0][a].get<double>();
+  }
+  e = dump_error(j);
+  EXPECT_HAS(e, "particle 3:");
+  EXPECT_HAS(e, "not convex");
+
+  // Not closed: a face removed.
+  j = doc;
+  j["particles"][4]["faces"].erase(0);
+  e = dump_error(j);
+  EXPECT_HAS(e, "particle 4:");
+  EXPECT_HAS(e, "not closed");
+
+  j = doc;
+  j["particles"][0]["faces"][0][0] = 100000;
+  EXPECT_HAS(dump_error(j), "particle 0: faces[0]: vertex index 100000 out of range");
+
+  // Stored volume that the faces do not have.
+  j = doc;
+  j["particles"][1]["volume"] = 1.5 * j["particles"][1]["volume"].get<double>();
+  EXPECT_HAS(dump_error(j), "particle 1: volume: stored volume");
+
+  j = doc;
+  j["particles"][1]["class"] = 7;
+  EXPECT_HAS(dump_error(j), "particle 1: class: size class 7 out of range");
+
+  j = doc;
+  j["particles"][1].erase("centroid");
+  EXPECT_HAS(dump_error(j), "particle 1: centroid: missing");
+
+  EXPECT_HAS([] {
+    try {
+      read_library_file("/nonexistent/x.polylib");
+    } catch (const LibraryError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  }(), "cannot open");
+}
+
+TEST(LibraryFile, RejectsClumpSphereOutside) {
+  json j = json::parse(text_of(test::cached_library(Representation::clump).library));
+  j["particles"][0]["clump"][0][0] = 1.0;  // 1 m away from a centimetre particle
+  EXPECT_HAS(dump_error(j), "particle 0: clump[0]: sphere centre lies outside the polyhedron");
+}

@@ -1,0 +1,146 @@
+// polygen generate from the outside: bad input exits with code 2, a one-line
+// message naming the value, and no output file; good input writes all outputs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "fixtures.hpp"
+#include "polydem/io/library.hpp"
+
+using namespace polydem;
+
+namespace {
+
+const std::string kPolygen = POLYDEM_BINARY_DIR "/bin/polygen";
+const std::string kTable1 = POLYDEM_SOURCE_DIR "/samples/gradation/table1.toml";
+
+struct ToolRun {
+  int code = -1;
+  std::string err, out;
+};
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Runs polygen with `args` in `dir`; output files go to dir/out.*.
+ToolRun polygen(const std::filesystem::path& dir, const std::string& args) {
+  const std::string cmd = "cd '" + dir.string() + "' && '" + kPolygen + "' " + args + " > stdout.txt 2> stderr.txt";
+  const int status = std::system(cmd.c_str());
+  ToolRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = slurp(dir / "stderr.txt");
+  r.out = slurp(dir / "stdout.txt");
+  std::filesystem::remove(dir / "stderr.txt");
+  std::filesystem::remove(dir / "stdout.txt");
+  return r;
+}
+
+std::vector<std::string> files_in(const std::filesystem::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+}  // namespace
+
+class PolygenCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(std::filesystem::exists(kPolygen)) << kPolygen << " not built";
+    dir_ = test::scratch_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  /// Expects exit code 2, one line on stderr containing `expected`, and no
+  /// file other than `inputs` left in the directory.
+  void expect_bad(const std::string& args, const std::string& expected, std::vector<std::string> inputs = {}) {
+    SCOPED_TRACE(args);
+    const ToolRun r = polygen(dir_, args + " -o out.polylib --quiet");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.rfind("polygen: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    std::sort(inputs.begin(), inputs.end());
+    EXPECT_EQ(files_in(dir_), inputs);
+    for (const std::string& f : inputs) std::filesystem::remove(dir_ / f);
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(PolygenCli, BadGradationFiles) {
+  write(dir_ / "nonmono.csv", "60,100\n40,90\n50,95\n");
+  expect_bad("generate --gradation nonmono.csv --mass 1", "nonmono.csv:3: sieve size 50 mm after 40 mm", {"nonmono.csv"});
+  write(dir_ / "range.csv", "60,100\n40,101\n");
+  expect_bad("generate --gradation range.csv --mass 1", "range.csv:2: passing 101 %", {"range.csv"});
+  write(dir_ / "neg.csv", "60,100\n-5,10\n");
+  expect_bad("generate --gradation neg.csv --mass 1", "neg.csv:2: sieve size -5 mm: expected a positive", {"neg.csv"});
+  write(dir_ / "short.toml", "sizes_mm = [60, 10]\npassing_percent = [100]\n");
+  expect_bad("generate --gradation short.toml --mass 1", "short.toml:2: 'passing_percent' has 1 values", {"short.toml"});
+  expect_bad("generate --gradation missing.csv --mass 1", "missing.csv: cannot open");
+}
+
+TEST_F(PolygenCli, BadOptions) {
+  const std::string g = "generate --gradation " + kTable1 + " ";
+  expect_bad(g + "--mass 1 --min-size 70", "--min-size 70:");
+  expect_bad(g + "--mass 1 --min-size 70", "outside the curve");
+  expect_bad(g + "--mass 1 --min-size 0.01", "outside the curve");
+  expect_bad(g + "--mass 1 --zeta 0.3,1.5", "--zeta 1.5: expected zeta in (0, 1]");
+  expect_bad(g + "--mass 1 --zeta 0", "--zeta 0: expected zeta in (0, 1]");
+  expect_bad(g + "--mass 1 --planes 0", "--planes 0: expected at least 1 cutting plane");
+  expect_bad(g + "--mass -2", "--mass -2: target mass -2 kg: expected a positive mass");
+  expect_bad(g + "--box 0.3x0.3x0.2 --porosity 1", "--porosity 1: expected a value in [0, 1)");
+  expect_bad(g + "--box 0.3x0.3x0.2 --porosity -0.1", "--porosity -0.1");
+  expect_bad(g + "--box 0.3x0.3x0.2 --void-ratio -1", "void ratio -1: expected a value >= 0");
+  expect_bad(g + "--box 0.3x0.3 --void-ratio 0.35", "--box 0.3x0.3");
+  expect_bad(g + "--box 0.3x0.3x0.2", "exactly one of --porosity or --void-ratio");
+  expect_bad(g, "exactly one of --mass");
+  expect_bad(g + "--mass 1 --correction magic", "--correction magic");
+  expect_bad(g + "--mass 1 --size-by volume", "--size-by volume");
+  expect_bad(g + "--mass 1 --l-min 1.2", "--l-min 1.2");
+  expect_bad(g + "--mass 1 --density 0", "--density 0");
+  expect_bad(g + "--mass 1 --planes abc", "--planes");
+  expect_bad(g + "--mass 1 --representation clump --clump-spheres 0", "--clump-spheres 0");
+  expect_bad(g + "--mass 1 --fines scale --scale-from 80", "scale-from size 80 mm is outside the curve");
+}
+
+TEST_F(PolygenCli, MissingOutputDirectory) {
+  const ToolRun r = polygen(dir_, "generate --gradation " + kTable1 + " --mass 1 -o nodir/out.polylib --quiet");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("nodir"), std::string::npos) << r.err;
+  EXPECT_TRUE(files_in(dir_).empty());
+}
+
+TEST_F(PolygenCli, HelpListsOptionsWithDefaults) {
+  const ToolRun r = polygen(dir_, "generate --help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* s : {"--gradation", "--min-size", "[mm]", "--fines", "--box", "--void-ratio", "--porosity", "--mass",
+                        "--density", "2650", "--planes", "--zeta", "--l-min", "--normals", "--sphere-resolution",
+                        "--size-by", "--correction", "--representation", "--clump-spheres", "--seed", "--quiet"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+}
+
+TEST_F(PolygenCli, WritesAllOutputs) {
+  const ToolRun r = polygen(dir_, "generate --gradation " + kTable1 +
+                                  " --box 0.06x0.06x0.06 --void-ratio 0.35 --min-size 10 --sphere-resolution 1 "
+                                  "-o out.polylib --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(files_in(dir_), (std::vector<std::string>{"out.polylib", "out.report.csv", "out.report.svg", "out.vtp"}));
+  EXPECT_NE(r.out.find("scalp: 52 %"), std::string::npos) << r.out;
+  const ParticleLibrary lib = read_library_file((dir_ / "out.polylib").string());
+  EXPECT_GT(lib.particles.size(), 5u);
+  EXPECT_EQ(lib.parameters.seed, 1u);
+  EXPECT_EQ(lib.parameters.correction, "exact");
+  EXPECT_EQ(lib.parameters.size_by, "sieve");
+  // V_s = 0.000216 / 1.35 m^3 at 2650 kg/m^3.
+  EXPECT_NEAR(lib.parameters.target_mass, 0.000216 / 1.35 * 2650, 1e-12);
+}
