@@ -1,6 +1,6 @@
 #pragma once
 // Per-pair memory of the narrowphase, kept by the time-stepping loop between
-// steps (one per broadphase pair). Plain data, 104 bytes, no heap: an array of
+// steps (one per broadphase pair). Plain data, 96 bytes, no heap: an array of
 // these can be stored, copied and reset freely by any thread that owns the pair.
 #include <cstdint>
 
@@ -43,3 +43,5 @@ struct ContactCache {
 };
 
 }  // namespace polydem
+
+static_assert(sizeof(polydem::ContactCache) <= 96, "ContactCache is meant to stay small");
