@@ -17,6 +17,10 @@ double cross2(const Vec2& o, const Vec2& a, const Vec2& b) {
 
 /// Andrew's monotone chain; `pts` is reordered. Result CCW without repeats.
 void hull2d(std::vector<Vec2>& pts, std::vector<Vec2>& hull) {
+  if (pts.size() < 3) {
+    hull = pts;
+    return;
+  }
   std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
@@ -40,10 +44,43 @@ void plane_basis(const Vec3& u, Vec3& e1, Vec3& e2) {
   e2 = u.cross(e1);
 }
 
-void project(const ConvexShape& s, const Vec3& e1, const Vec3& e2, std::vector<Vec2>& pts) {
-  pts.resize(s.vertices.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = Vec2(s.vertices[i].dot(e1), s.vertices[i].dot(e2));
-}
+/// Projections of a convex polyhedron along a direction u: only silhouette
+/// vertices (with both front- and back-facing incident faces, or a face
+/// parallel to u) can be vertices of the projected outline, so only they are
+/// projected and hulled.
+class Projector {
+ public:
+  explicit Projector(const ConvexShape& s) : shape_(s), facing_(s.face_count()) {
+    std::vector<std::vector<std::uint32_t>> incident(s.vertex_count());
+    for (std::uint32_t f = 0; f < s.face_count(); ++f)
+      for (std::uint32_t v : s.face(f)) incident[v].push_back(f);
+    offsets_.push_back(0);
+    for (const auto& list : incident) {
+      faces_.insert(faces_.end(), list.begin(), list.end());
+      offsets_.push_back(static_cast<std::uint32_t>(faces_.size()));
+    }
+  }
+
+  /// Outline (2D convex hull, CCW) of the shape projected along unit u onto (e1, e2).
+  void outline(const Vec3& u, const Vec3& e1, const Vec3& e2, std::vector<Vec2>& pts, std::vector<Vec2>& hull) {
+    for (std::size_t f = 0; f < facing_.size(); ++f) {
+      const double d = shape_.face_planes[f].normal.dot(u);
+      facing_[f] = d > 0 ? 1 : (d < 0 ? 2 : 3);
+    }
+    pts.clear();
+    for (std::size_t v = 0; v < shape_.vertex_count(); ++v) {
+      int seen = 0;
+      for (std::uint32_t k = offsets_[v]; k < offsets_[v + 1]; ++k) seen |= facing_[faces_[k]];
+      if (seen == 3) pts.emplace_back(shape_.vertices[v].dot(e1), shape_.vertices[v].dot(e2));
+    }
+    hull2d(pts, hull);
+  }
+
+ private:
+  const ConvexShape& shape_;
+  std::vector<int> facing_;
+  std::vector<std::uint32_t> offsets_, faces_;
+};
 
 double width(const std::vector<Vec2>& hull, const Vec2& dir) {
   double lo = INFINITY, hi = -INFINITY;
@@ -83,6 +120,7 @@ double min_square_side(const std::vector<Vec2>& hull) {
 
 BoxDimensions bounding_box_dimensions(const ConvexShape& s) {
   std::vector<Vec2> pts, hull;
+  Projector projector(s);
   double best_volume = INFINITY;
   Vec3 best_ext = Vec3::Zero();
   Mat3 best_axes = Mat3::Identity();
@@ -102,8 +140,7 @@ BoxDimensions bounding_box_dimensions(const ConvexShape& s) {
     for (const Vec3& v : s.vertices) lo = std::min(lo, v.dot(n)), hi = std::max(hi, v.dot(n));
     Vec3 e1, e2;
     plane_basis(n, e1, e2);
-    project(s, e1, e2, pts);
-    hull2d(pts, hull);
+    projector.outline(n, e1, e2, pts, hull);
     // Rotating calipers: the minimal-area rectangle has a side on a hull edge.
     const std::size_t m = hull.size();
     for (std::size_t i = 0; i < m; ++i) {
@@ -132,11 +169,12 @@ BoxDimensions bounding_box_dimensions(const ConvexShape& s) {
 
 double sieve_size(const ConvexShape& s, int directions) {
   std::vector<Vec2> pts, hull;
-  auto aperture = [&](const Vec3& u) {
+  Projector projector(s);
+  auto aperture = [&](const Vec3& direction) {
+    const Vec3 u = direction.normalized();
     Vec3 e1, e2;
-    plane_basis(u.normalized(), e1, e2);
-    project(s, e1, e2, pts);
-    hull2d(pts, hull);
+    plane_basis(u, e1, e2);
+    projector.outline(u, e1, e2, pts, hull);
     return min_square_side(hull);
   };
   // Passage directions on a Fibonacci hemisphere (u and -u are the same passage).
