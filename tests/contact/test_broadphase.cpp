@@ -259,3 +259,17 @@ TEST(Broadphase, RejectsBadInput) {
   EXPECT_EQ(bp.update(BodyBounds::spheres(c, r)), BroadphaseAction::rebuilt);
   EXPECT_EQ(bp.pairs().size(), 1u);
 }
+
+TEST(Broadphase, EmbreeDeviceErrorIsReported) {
+  BroadphaseSettings cfg = settings_for(BroadphaseMethod::embree_bvh, 0.0);
+  cfg.embree_config = "threads=abc";  // Embree refuses to create this device
+  try {
+    Broadphase bp(cfg);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("rtcNewDevice"), std::string::npos) << e.what();
+  }
+  // The other methods need no device.
+  cfg.method = BroadphaseMethod::sort_and_sweep;
+  EXPECT_NO_THROW(Broadphase{cfg});
+}
