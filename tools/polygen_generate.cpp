@@ -45,6 +45,7 @@ struct Options {
   double paper_factor = 0.8;
   std::string within = "log-uniform";
   std::string representation = "polyhedron";
+  std::string compare = "exact";
   int clump_spheres = 8;
   std::uint64_t seed = 1;
   int threads = 0;
@@ -100,6 +101,9 @@ GenerateSettings settings_from(const Options& o) {
   if (!(o.paper_factor >= 0 && o.paper_factor <= 1))
     throw cli::InputError("--paper-factor " + fmt(o.paper_factor) + ": expected a value in [0, 1]");
   s.paper_factor = o.paper_factor;
+  if (o.compare != "exact" && o.compare != "estimate")
+    throw cli::InputError("--compare " + o.compare + ": expected exact or estimate");
+  s.build_all_modes = o.compare == "exact";
 
   // Particle shape.
   ParticleSpec& p = s.particle;
@@ -237,6 +241,7 @@ Command add_generate(CLI::App& app) {
   sub->add_option("--paper-factor", o->paper_factor, "Eq. 13 factor of the paper correction")->capture_default_str();
   sub->add_option("--within-class", o->within, "sizes inside a class: uniform, log-uniform (by count) or mass-log (mass uniform in log size)")->capture_default_str();
   sub->add_option("--representation", o->representation, "particles: polyhedron, sphere (uncut) or clump (polyhedron + multi-sphere clump)")->capture_default_str();
+  sub->add_option("--compare", o->compare, "report of the modes not chosen: exact (build their particles too) or estimate (scale their unbuilt particles by the measured volume ratio; faster)")->capture_default_str();
   sub->add_option("--clump-spheres", o->clump_spheres, "spheres per clump (greedy largest inscribed)")->capture_default_str();
   sub->add_option("--seed", o->seed, "random seed (particle i of class c uses stream_seed(stream_seed(seed, c), i))")->capture_default_str();
   sub->add_option("--threads", o->threads, "worker threads (0: all cores); results do not depend on it")->capture_default_str();

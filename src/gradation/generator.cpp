@@ -114,6 +114,13 @@ std::size_t nominal_prefix(ClassSequence& c, double target, double density, cons
   }
 }
 
+/// Sum of exact volumes over sum of nominal volumes of the built candidates.
+double measured_ratio(const ClassSequence& c) {
+  double v = 0, nominal = 0;
+  for (std::size_t i = 0; i < c.built; ++i) v += c.items[i].volume, nominal += c.items[i].nominal;
+  return nominal > 0 ? v / nominal : 1.0;
+}
+
 void scale_particle(CutParticle& p, double k) {
   const double k3 = k * k * k, k5 = k3 * k * k;
   p.radius *= k;
@@ -186,11 +193,17 @@ GeneratedLibrary generate_library(const GenerateSettings& s) {
     rep.target_mass.push_back(seq[c].target);
     n_none[c] = nominal_prefix(seq[c], seq[c].target, s.density, s);
     n_paper[c] = nominal_prefix(seq[c], seq[c].target * inflation, s.density, s);
-    seq[c].want = std::max<std::size_t>({n_none[c], n_paper[c], 1});
+    if (s.build_all_modes) seq[c].want = std::max<std::size_t>({n_none[c], n_paper[c], 1});
+    else if (s.correction == Correction::none) seq[c].want = std::max<std::size_t>(n_none[c], 1);
+    else if (s.correction == Correction::paper) seq[c].want = std::max<std::size_t>(n_paper[c], 1);
+    else seq[c].want = std::max<std::size_t>(4, n_none[c] * 4 / 5);
   }
+  const bool need_exact = s.build_all_modes || s.correction == Correction::exact;
 
   std::optional<ParticleFactory> factory;
   if (polyhedral) factory.emplace(s.particle);
+  // Phase 2 does real work only when descriptors or clumps are still to be computed.
+  const bool heavy_phase2 = polyhedral && (s.size_by == SizeBy::sphere || s.representation == Representation::clump);
   std::atomic<std::size_t> done{0};
   std::size_t total_estimate = 0;
   auto report_progress = [&] {
@@ -229,14 +242,25 @@ GeneratedLibrary generate_library(const GenerateSettings& s) {
     }
     if (work.empty()) break;
     total_estimate = done + work.size();
-    for (std::size_t c = 0; c < nc; ++c) total_estimate += std::min(n_paper[c], seq[c].want);  // phase 2, roughly
+    if (heavy_phase2)
+      for (std::size_t c = 0; c < nc; ++c) total_estimate += std::min(n_paper[c], seq[c].want);  // phase 2, roughly
     tbb::parallel_for(std::size_t{0}, work.size(), [&](std::size_t w) { build(seq[work[w].first], work[w].second); });
     for (std::size_t c = 0; c < nc; ++c) {
       ClassSequence& q = seq[c];
       q.built = q.want;
+      if (!need_exact) continue;
       double cum = 0;
       for (std::size_t i = 0; i < q.built; ++i) cum += s.density * q.items[i].volume;
-      if (cum < q.target) q.want = q.built + std::max<std::size_t>(4, q.built / 4);
+      if (cum >= q.target) continue;
+      // Not reached: walk on with masses estimated from the measured ratio,
+      // and build a little beyond where that says the target is reached.
+      const double ratio = measured_ratio(q);
+      std::size_t n = q.built;
+      for (; cum < q.target; ++n) {
+        extend_sizes(q, n + 1, s);
+        cum += s.density * ratio * q.items[n].nominal;
+      }
+      q.want = std::max(q.built + 2, n + n / 32 + 2);
     }
     if (round > 1000) throw std::runtime_error("exact class targets not reached after 1000 rounds");
   }
@@ -244,8 +268,16 @@ GeneratedLibrary generate_library(const GenerateSettings& s) {
   std::size_t built_total = 0;
   for (std::size_t c = 0; c < nc; ++c) {
     ClassSequence& q = seq[c];
-    const long n = nearest_prefix(q.built, q.target, [&](std::size_t i) { return s.density * q.items[i].volume; });
-    if (n < 0) throw std::logic_error("exact prefix not reached");
+    const double ratio = measured_ratio(q);
+    auto exact_or_estimate = [&](std::size_t i) {
+      return s.density * (i < q.built ? q.items[i].volume : ratio * q.items[i].nominal);
+    };
+    long n = -1;
+    for (std::size_t avail = q.built; n < 0; avail = std::max<std::size_t>(2 * avail, 16)) {
+      extend_sizes(q, avail, s);
+      n = nearest_prefix(avail, q.target, exact_or_estimate);
+    }
+    if (need_exact && static_cast<std::size_t>(n) > q.built) throw std::logic_error("exact prefix not reached");
     n_exact[c] = static_cast<std::size_t>(n);
     for (std::size_t i = 0; i < q.built; ++i) ratio_sum += q.items[i].volume / q.items[i].nominal;
     built_total += q.built;
@@ -258,14 +290,17 @@ GeneratedLibrary generate_library(const GenerateSettings& s) {
     ModeOutcome& o = rep.modes[m];
     for (std::size_t c = 0; c < nc; ++c) {
       const std::size_t n = (*prefix[m])[c];
+      const ClassSequence& q = seq[c];
+      const double ratio = measured_ratio(q);
       double nominal = 0, mass = 0;
       for (std::size_t i = 0; i < n; ++i) {
-        nominal += s.density * seq[c].items[i].nominal;
-        mass += s.density * seq[c].items[i].volume;
+        nominal += s.density * q.items[i].nominal;
+        mass += s.density * (i < q.built ? q.items[i].volume : ratio * q.items[i].nominal);
       }
       o.count.push_back(static_cast<std::uint32_t>(n));
       o.nominal_mass.push_back(nominal);
       o.mass.push_back(mass);
+      o.estimated.push_back(n > q.built ? 1 : 0);
     }
   }
 
@@ -274,7 +309,7 @@ GeneratedLibrary generate_library(const GenerateSettings& s) {
   std::vector<std::pair<std::size_t, std::size_t>> members;
   for (std::size_t c = 0; c < nc; ++c)
     for (std::size_t i = 0; i < chosen[c]; ++i) members.emplace_back(c, i);
-  total_estimate = done + members.size();
+  total_estimate = done + (heavy_phase2 ? members.size() : 0);
   GeneratedLibrary out;
   ParticleLibrary& lib = out.library;
   lib.representation = s.representation;
@@ -314,7 +349,7 @@ GeneratedLibrary generate_library(const GenerateSettings& s) {
         p.clump_coverage = fit.coverage;
       }
     }
-    report_progress();
+    if (heavy_phase2) report_progress();
   });
 
   rep.library_mass_by_sieve.assign(nc + 1, 0.0);

@@ -26,40 +26,44 @@ void write_report_csv(const GradationReport& r, std::ostream& out) {
   for (const char* m : kModeNames) {
     out << "," << m << "_count," << m << "_kg," << m << "_error_pct";
     if (std::string(m) == "paper") out << ",paper_predicted_kg";
+    out << "," << m << "_estimated";
   }
   out << ",library_kg,library_by_sieve_kg\n";
   const std::size_t nc = r.classes.size();
   const int chosen = static_cast<int>(r.chosen);
   auto row = [&](const std::string& label, double upper, double lower, double fraction, double target,
                  const std::uint32_t* counts, const double* masses, const double* nominal_paper, double library,
-                 double by_sieve) {
+                 double by_sieve, const int* estimated) {
     out << label << "," << num(upper * 1e3, 10) << "," << num(lower * 1e3, 10) << "," << num(fraction, 10) << ","
         << num(target, 10);
     for (int m = 0; m < 3; ++m) {
       out << "," << counts[m] << "," << num(masses[m], 10) << "," << num(error_pct(masses[m], target), 6);
       if (m == 1) out << "," << num(*nominal_paper * (1 - r.paper.p), 10);
+      out << "," << estimated[m];
     }
     out << "," << num(library, 10) << "," << num(by_sieve, 10) << "\n";
   };
   std::uint32_t tc[3] = {0, 0, 0};
   double tm[3] = {0, 0, 0}, tnp = 0, tsieve = 0;
+  int te[3] = {0, 0, 0};
   for (std::size_t c = 0; c < nc; ++c) {
     std::uint32_t counts[3];
     double masses[3];
+    int est[3];
     for (int m = 0; m < 3; ++m) {
-      counts[m] = r.modes[m].count[c], masses[m] = r.modes[m].mass[c];
-      tc[m] += counts[m], tm[m] += masses[m];
+      counts[m] = r.modes[m].count[c], masses[m] = r.modes[m].mass[c], est[m] = r.modes[m].estimated[c];
+      tc[m] += counts[m], tm[m] += masses[m], te[m] |= est[m];
     }
     tnp += r.modes[1].nominal_mass[c];
     tsieve += r.library_mass_by_sieve[c];
     row(std::to_string(c), r.classes[c].upper, r.classes[c].lower, r.classes[c].fraction, r.target_mass[c], counts,
-        masses, &r.modes[1].nominal_mass[c], r.modes[chosen].mass[c], r.library_mass_by_sieve[c]);
+        masses, &r.modes[1].nominal_mass[c], r.modes[chosen].mass[c], r.library_mass_by_sieve[c], est);
   }
   // Mass of the library whose sieve size falls below the smallest class.
   const double finer = r.library_mass_by_sieve[nc];
   tsieve += finer;
-  out << "finer,," << num(r.classes.back().lower * 1e3, 10) << ",0,0,,,,,,,,,,,," << num(finer, 10) << "\n";
-  row("total", r.classes.front().upper, r.classes.back().lower, 1.0, r.total_target, tc, tm, &tnp, tm[chosen], tsieve);
+  out << "finer,," << num(r.classes.back().lower * 1e3, 10) << ",0,0,,,,,,,,,,,,,,," << num(finer, 10) << "\n";
+  row("total", r.classes.front().upper, r.classes.back().lower, 1.0, r.total_target, tc, tm, &tnp, tm[chosen], tsieve, te);
 }
 
 void write_report_svg(const GradationReport& r, std::ostream& out) {
@@ -173,6 +177,12 @@ std::string format_report(const GradationReport& r) {
                 tc[0], tm[0], error_pct(tm[0], t), tc[1], tp, tm[1], error_pct(tm[1], t), tc[2], tm[2],
                 error_pct(tm[2], t));
   os << line;
+  bool any_estimated = false;
+  for (const ModeOutcome& m : r.modes)
+    for (auto e : m.estimated) any_estimated |= e != 0;
+  if (any_estimated)
+    os << "note: some masses of modes other than the chosen one include particles not built, estimated with the class's "
+          "measured V / (pi d^3 / 6) (see *_estimated in the CSV)\n";
   std::snprintf(line, sizeof line,
                 "paper (Eq. 5-13): P_cut = %.4f, P_all = %.4f, P = %.4f, targets x %.4f; measured mean V / (pi d^3/6) = %.4f "
                 "over %zu particles built\n",

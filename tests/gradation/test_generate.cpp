@@ -188,3 +188,26 @@ TEST(Generate, IndependentOfThreadCount) {
   EXPECT_GT(text[0].size(), 1000u);
   EXPECT_EQ(text[0], text[1]);
 }
+
+TEST(Generate, BuildingOnlyTheChosenModeGivesTheSameLibrary) {
+  GenerateSettings s = settings(narrow_curve(), 0.2, Correction::exact, SizeBy::sieve);
+  const GeneratedLibrary full = generate_library(s);
+  s.build_all_modes = false;
+  const GeneratedLibrary lean = generate_library(s);
+  std::ostringstream a, b;
+  write_library(full.library, a);
+  write_library(lean.library, b);
+  EXPECT_EQ(a.str(), b.str());
+  EXPECT_LT(lean.report.particles_built, full.report.particles_built);
+  // The paper prefix is longer than the exact one here: part of it is estimated,
+  // close to the exact evaluation.
+  const ModeOutcome &pf = full.report.modes[1], &pl = lean.report.modes[1];
+  EXPECT_EQ(pf.count, pl.count);
+  bool any = false;
+  for (std::size_t c = 0; c < pf.mass.size(); ++c) {
+    EXPECT_EQ(pf.estimated[c], 0);
+    any |= pl.estimated[c] != 0;
+    EXPECT_NEAR(pl.mass[c], pf.mass[c], 0.05 * pf.mass[c]) << c;
+  }
+  EXPECT_TRUE(any);
+}

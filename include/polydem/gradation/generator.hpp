@@ -56,6 +56,12 @@ struct GenerateSettings {
   /// Drawn sizes stay this relative margin inside the class bounds, so that a
   /// re-measured sieve size (accuracy ~1e-4) falls in the same class.
   double class_margin = 1e-3;
+  /// true: build every candidate any mode's prefix needs, so the report's
+  /// actual masses are exact for all three modes. false: build only the chosen
+  /// mode's prefix; the other modes' masses beyond the built candidates are
+  /// estimated with the class's measured ratio sum(V) / sum(pi d^3 / 6) and
+  /// flagged in ModeOutcome::estimated.
+  bool build_all_modes = true;
   std::string generator = "polydem";
   /// Called from worker threads (must be thread-safe): particles done, and the
   /// current estimate of the total.
@@ -67,6 +73,7 @@ struct ModeOutcome {
   std::vector<std::uint32_t> count;   ///< particles per class
   std::vector<double> nominal_mass;   ///< sum of rho pi d^3 / 6 [kg]
   std::vector<double> mass;           ///< sum of exact masses [kg]
+  std::vector<std::uint8_t> estimated;  ///< 1 where `mass` includes estimated (unbuilt) particles
   double total_mass() const;
   std::uint32_t total_count() const;
 };

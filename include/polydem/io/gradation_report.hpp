@@ -12,7 +12,8 @@ namespace polydem {
 /// smallest class). Columns (masses in kg, sizes in mm, errors in % of target):
 /// class, upper_mm, lower_mm, target_fraction, target_kg, then for each mode m
 /// in none, paper, exact: m_count, m_kg, m_error_pct (paper also
-/// paper_predicted_kg = nominal mass times (1 - P)), then library_kg (the chosen
+/// paper_predicted_kg = nominal mass times (1 - P)) and m_estimated (1 where the
+/// mass includes estimated, unbuilt particles), then library_kg (the chosen
 /// mode) and library_by_sieve_kg (the library re-binned by sieve size).
 void write_report_csv(const GradationReport& r, std::ostream& out);
 
