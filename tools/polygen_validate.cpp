@@ -119,7 +119,7 @@ Command add_validate(CLI::App& app) {
   cmd->add_option("--planes", o.planes, "cutting planes per particle")->capture_default_str();
   auto* zeta = cmd->add_option("--zeta", o.zeta, "discrete set of cutting ratios zeta in (0, 1], drawn uniformly")
                    ->delimiter(',')->capture_default_str();
-  cmd->add_option("--l-min", o.l_min, "draw zeta from Eq. 3, uniform in [l_min, 1], instead of a set")->excludes(zeta);
+  cmd->add_option("--l-min", o.l_min, "draw zeta from Eq. 3, uniform in (l_min, 1], instead of a set")->excludes(zeta)->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--normals", o.normals, "plane normals: eq1, eq4 (paper, Eq. 4) or uniform")->capture_default_str();
   cmd->add_option("--sphere", o.sphere, "sphere tessellation: icosphere or fibonacci")->capture_default_str();
   cmd->add_option("--resolution", o.resolution, "icosphere level (2: 162 vertices) or fibonacci vertex count")->capture_default_str();

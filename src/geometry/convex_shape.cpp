@@ -48,6 +48,7 @@ void ConvexShape::finalize() {
 
 std::uint32_t ConvexShape::support(const Vec3& d, std::uint32_t hint) const {
   const std::size_t n = vertices.size();
+  if (n == 0) return 0;
   if (n <= 24 || hint >= n) {
     std::uint32_t best = 0;
     double best_dot = vertices[0].dot(d);

@@ -31,18 +31,32 @@ CutParticle ParticleFactory::make(double radius, std::uint64_t seed) const {
   p.radius = radius;
   p.seed = seed;
   Random rng(seed);
-  p.planes = draw_cutting_planes(spec_.cuts, rng);
-
   ExactPolyhedron poly = unit_sphere_;
   std::vector<Plane> curved_planes;
-  for (const CuttingPlane& c : p.planes) {
-    HalfSpace h;
-    for (int i = 0; i < 3; ++i) h.normal[i] = snap_to_grid(c.normal[i], spec_.grid_bits);
-    h.offset = snap_to_grid(1.0 - c.zeta, spec_.grid_bits);
-    p.half_spaces.push_back(h);
-    if (poly.clip(h)) ++p.effective_cuts;
-    const double len = h.normal.norm();
-    curved_planes.push_back({h.normal / len, h.offset / len * radius});
+  for (int k = 0; k < spec_.cuts.plane_count; ++k) {
+    // A plane that would leave nothing (possible only when planes pass through
+    // the centre, zeta = 1, four or more of them) is drawn again from the
+    // same stream, so the particle stays reproducible.
+    for (int attempt = 0;; ++attempt) {
+      const CuttingPlane c = draw_cutting_plane(spec_.cuts, k, rng);
+      HalfSpace h;
+      for (int i = 0; i < 3; ++i) h.normal[i] = snap_to_grid(c.normal[i], spec_.grid_bits);
+      h.offset = snap_to_grid(1.0 - c.zeta, spec_.grid_bits);
+      bool cut;
+      try {
+        cut = poly.clip(h);
+      } catch (const std::domain_error&) {
+        if (attempt < 1000) continue;
+        throw std::domain_error("cut particle: no plane keeps a solid after 1000 draws (seed " +
+                                std::to_string(seed) + ")");
+      }
+      p.planes.push_back(c);
+      p.half_spaces.push_back(h);
+      if (cut) ++p.effective_cuts;
+      const double len = h.normal.norm();
+      curved_planes.push_back({h.normal / len, h.offset / len * radius});
+      break;
+    }
   }
   p.props = poly.mass_properties(radius);
   p.uncut_volume = unit_uncut_volume_ * radius * radius * radius;

@@ -24,38 +24,40 @@ void validate(const CutSpec& spec) {
   }
 }
 
+CuttingPlane draw_cutting_plane(const CutSpec& spec, int k, Random& rng) {
+  const double two_pi = 2.0 * std::numbers::pi;
+  Vec3 n;
+  do {
+    switch (spec.normals) {
+      case NormalScheme::eq1:
+        n = Vec3(std::cos(two_pi * rng.uniform()), std::cos(two_pi * rng.uniform()), std::cos(two_pi * rng.uniform()));
+        break;
+      case NormalScheme::eq4: {
+        const double shift = (k + 1) * 0.1 * std::numbers::pi;
+        n = Vec3(std::cos(two_pi * rng.uniform() + shift), std::cos(two_pi * rng.uniform() + shift),
+                 std::cos(two_pi * rng.uniform() + shift));
+        break;
+      }
+      case NormalScheme::uniform: {
+        const double z = 2.0 * rng.uniform() - 1.0;
+        const double phi = two_pi * rng.uniform();
+        const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+        n = Vec3(r * std::cos(phi), r * std::sin(phi), z);
+        break;
+      }
+    }
+  } while (n.squaredNorm() < 1e-12);  // redraw the (measure-zero) null normal
+  n.normalize();
+  const double zeta = spec.zeta_set.empty() ? 1.0 - (1.0 - spec.l_min) * rng.uniform()
+                                            : spec.zeta_set[rng.below(spec.zeta_set.size())];
+  return {n, zeta};
+}
+
 std::vector<CuttingPlane> draw_cutting_planes(const CutSpec& spec, Random& rng) {
   validate(spec);
   std::vector<CuttingPlane> planes;
   planes.reserve(spec.plane_count);
-  const double two_pi = 2.0 * std::numbers::pi;
-  for (int k = 0; k < spec.plane_count; ++k) {
-    Vec3 n;
-    do {
-      switch (spec.normals) {
-        case NormalScheme::eq1:
-          n = Vec3(std::cos(two_pi * rng.uniform()), std::cos(two_pi * rng.uniform()), std::cos(two_pi * rng.uniform()));
-          break;
-        case NormalScheme::eq4: {
-          const double shift = (k + 1) * 0.1 * std::numbers::pi;
-          n = Vec3(std::cos(two_pi * rng.uniform() + shift), std::cos(two_pi * rng.uniform() + shift),
-                   std::cos(two_pi * rng.uniform() + shift));
-          break;
-        }
-        case NormalScheme::uniform: {
-          const double z = 2.0 * rng.uniform() - 1.0;
-          const double phi = two_pi * rng.uniform();
-          const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-          n = Vec3(r * std::cos(phi), r * std::sin(phi), z);
-          break;
-        }
-      }
-    } while (n.squaredNorm() < 1e-12);  // redraw the (measure-zero) null normal
-    n.normalize();
-    const double zeta = spec.zeta_set.empty() ? 1.0 - (1.0 - spec.l_min) * rng.uniform()
-                                              : spec.zeta_set[rng.below(spec.zeta_set.size())];
-    planes.push_back({n, zeta});
-  }
+  for (int k = 0; k < spec.plane_count; ++k) planes.push_back(draw_cutting_plane(spec, k, rng));
   return planes;
 }
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <vector>
 
 namespace polydem {
@@ -168,6 +169,8 @@ BoxDimensions bounding_box_dimensions(const ConvexShape& s) {
 }
 
 double sieve_size(const ConvexShape& s, int directions) {
+  if (directions < 1) throw std::invalid_argument("sieve_size: at least one passage direction is needed");
+  if (s.vertex_count() < 4) throw std::invalid_argument("sieve_size: the shape has fewer than 4 vertices");
   std::vector<Vec2> pts, hull;
   Projector projector(s);
   auto aperture = [&](const Vec3& direction) {

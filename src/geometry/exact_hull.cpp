@@ -78,7 +78,7 @@ void hull_faces(std::span<const Vec3> points, double plane_tolerance, std::vecto
   if (pts.size() < 4) throw std::invalid_argument("convex hull: fewer than 4 points");
   HullMesh mesh;
   CGAL::convex_hull_3(pts.begin(), pts.end(), mesh);
-  if (CGAL::num_faces(mesh) < 4 || !CGAL::is_triangle_mesh(mesh))
+  if (CGAL::num_faces(mesh) < 4 || !CGAL::is_closed(mesh) || !CGAL::is_triangle_mesh(mesh))
     throw std::invalid_argument("convex hull: input points are not full-dimensional");
 
   // Dense vertex numbering (in CGAL's order, deterministic for the same input).

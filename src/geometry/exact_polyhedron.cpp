@@ -19,6 +19,7 @@
 #include <boost/multiprecision/cpp_int.hpp>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -546,18 +547,27 @@ ConvexShape ExactPolyhedron::to_convex_shape(const MassProperties& props, const 
   for (const Vec3& p : pts) radius = std::max(radius, p.norm());
   // Weld vertices closer than the tolerance (relative to size), keeping the
   // first of each cluster (deterministic order).
+  // Sweep in x over the vertices sorted by x: only neighbours within `weld`
+  // in x are compared (O(n log n) for well-spread vertices).
   const double weld = cleanup.weld_tolerance * radius;
+  std::vector<std::uint32_t> by_x(pts.size());
+  std::iota(by_x.begin(), by_x.end(), 0u);
+  std::sort(by_x.begin(), by_x.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return pts[a].x() < pts[b].x() || (pts[a].x() == pts[b].x() && a < b);
+  });
+  std::vector<char> dropped(pts.size(), 0);
+  for (std::size_t i = 0; i < by_x.size(); ++i) {
+    const std::uint32_t a = by_x[i];
+    if (dropped[a]) continue;
+    for (std::size_t j = i + 1; j < by_x.size() && pts[by_x[j]].x() - pts[a].x() <= weld; ++j) {
+      const std::uint32_t b = by_x[j];
+      if (!dropped[b] && (pts[a] - pts[b]).squaredNorm() <= weld * weld) dropped[std::max(a, b)] = 1;
+    }
+  }
   std::vector<Vec3> kept;
   kept.reserve(pts.size());
-  for (const Vec3& p : pts) {
-    bool close = false;
-    for (const Vec3& q : kept)
-      if ((p - q).squaredNorm() <= weld * weld) {
-        close = true;
-        break;
-      }
-    if (!close) kept.push_back(p);
-  }
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!dropped[i]) kept.push_back(pts[i]);
   ConvexShape shape;
   if (kept.size() == pts.size()) {
     // Nothing to weld: the exact faces with their vertices rounded are the

@@ -123,7 +123,11 @@ ShearTestSpec read_shear_test_spec(const std::string& path) {
   if (const toml::table* k = r.table(root, "packing", false)) {
     r.check_keys(*k, "packing.", {"initial_scale", "attempts", "seed"});
     s.initial_scale = r.number(*k, "packing.", "initial_scale", s.initial_scale, 0, 1, true);
-    s.placement_attempts = static_cast<int>(r.number(*k, "packing.", "attempts", s.placement_attempts, 1, 1e9));
+    if (const toml::node* n = k->get("attempts")) {
+      const auto v = n->value_exact<std::int64_t>();
+      if (!v || *v < 1 || *v > 1000000000) r.fail("packing.attempts", "expected an integer in [1, 1e9]");
+      s.placement_attempts = static_cast<int>(*v);
+    }
     if (const toml::node* n = k->get("seed")) {
       const auto v = n->value<std::int64_t>();
       if (!v || *v < 0) r.fail("packing.seed", "expected a non-negative integer");

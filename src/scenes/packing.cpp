@@ -37,7 +37,9 @@ Placement place_random(std::span<const double> radii, std::span<const double> vo
 
   // Uniform grid of cells of size 2 rmax: a bounding sphere overlaps only
   // spheres whose centres are in the 27 surrounding cells.
-  const double cell = 2 * rmax;
+  // Cells no smaller than needed to keep the cell count near the body count
+  // (tiny bodies in a large box would otherwise ask for billions of cells).
+  const double cell = std::max(2 * rmax, std::cbrt(extent.prod() / static_cast<double>(n)));
   const Eigen::Vector3i dims = (extent / cell).array().ceil().cast<int>().cwiseMax(1);
   std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(dims.prod()));
   auto cell_of = [&](const Vec3& x) {

@@ -158,6 +158,21 @@ TEST(CutParticle, ExtremeZetaNearZeroAndOne) {
   }
 }
 
+TEST(CutParticle, PlanesThroughTheCentreNeverLeaveNothing) {
+  // With zeta = 1 every plane passes through the centre; four or more such
+  // planes can leave an empty cone, and such a plane must be redrawn.
+  ParticleSpec spec = one_plane_spec(1, 1.0);
+  spec.cuts.plane_count = 6;
+  ParticleFactory f(spec);
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    const CutParticle p = f.make(0.01, seed);
+    ASSERT_EQ(p.planes.size(), 6u);
+    expect_valid(p);
+    const CutParticle again = f.make(0.01, seed);
+    EXPECT_EQ(again.props.volume, p.props.volume);
+  }
+}
+
 TEST(CutParticle, FiftyPlanes) {
   ParticleSpec spec;
   spec.cuts.plane_count = 60;
@@ -177,14 +192,13 @@ TEST(CutParticle, FiftyPlanes) {
 
 TEST(CutParticle, NearlyParallelPlanes) {
   // Two planes 1e-10 rad apart at the same offset: a sliver between them.
-  ParticleSpec spec = one_plane_spec(3, 0.4);
-  spec.grid_bits = 0;  // keep the tiny angle: no snapping
-  ParticleFactory f(spec);
-  ExactPolyhedron sphere = ExactPolyhedron::hull(sphere_points(spec.sphere, 1.0));
+  // Unsnapped doubles keep the tiny angle.
+  const SphereSpec spec{SphereTessellation::icosphere, 3, SphereFit::inscribed};
+  ExactPolyhedron sphere = ExactPolyhedron::hull(sphere_points(spec, 1.0));
   const Vec3 n1 = Vec3(0.6, 0.8, 0.0);
   const Vec3 n2 = Vec3(0.6, 0.8, 1e-10).normalized();
   ASSERT_TRUE(sphere.clip({n1, 0.6}));
-  sphere.clip({n2, 0.6});
+  ASSERT_TRUE(sphere.clip({n2, 0.6}));
   EXPECT_TRUE(sphere.is_valid_exact());
   const MassProperties m = sphere.mass_properties();
   ShapeConversionReport rep;
@@ -202,8 +216,12 @@ TEST(CutParticle, TinyAndHugeRadii) {
   for (double R : {1e-4, 1e-3, 0.1, 1.0}) {
     const CutParticle p = f.make(R, 42);
     expect_valid(p);
-    // Geometric similarity: volume scales with R^3 exactly up to rounding.
+    // Geometric similarity: volume, centroid and inertia scale with R^3, R and
+    // R^5 exactly up to the final rounding.
     EXPECT_NEAR(p.props.volume / (R * R * R), unit.props.volume, 1e-15 * unit.props.volume);
+    EXPECT_LT((p.props.centroid / R - unit.props.centroid).norm(), 1e-15 * unit.radius);
+    const double R5 = R * R * R * R * R;
+    EXPECT_LT((p.props.inertia / R5 - unit.props.inertia).norm(), 1e-14 * unit.props.inertia.norm());
     EXPECT_NEAR(p.curved_volume / (R * R * R), unit.curved_volume, 1e-13 * unit.curved_volume);
   }
 }
@@ -243,10 +261,12 @@ TEST(CutParticle, ManyNearlyParallelPlanes) {
   SphereSpec sphere{SphereTessellation::icosphere, 3, SphereFit::inscribed};
   ExactPolyhedron p = ExactPolyhedron::hull(sphere_points(sphere, 1.0));
   const ExactPolyhedron uncut = p;
+  int effective = 0;
   for (int k = 0; k < 10; ++k) {
     const Vec3 n = Vec3(0.48, 0.6, 0.64 + 1e-9 * k).normalized();
-    p.clip({n, 0.55 + 1e-12 * k});
+    effective += p.clip({n, 0.55 + 1e-12 * k});
   }
+  EXPECT_GE(effective, 2) << "the later planes must still cut slivers";
   ASSERT_TRUE(p.is_valid_exact());
   const MassProperties m = p.mass_properties();
   ShapeConversionReport rep;
@@ -255,11 +275,11 @@ TEST(CutParticle, ManyNearlyParallelPlanes) {
   EXPECT_TRUE(s.is_valid(&why)) << why;
   EXPECT_LT(rep.shape_vertices, rep.exact_vertices) << "near-coincident vertices should be welded";
   EXPECT_LT(std::abs(rep.relative_volume_change), 1e-8);
-  // The exact volume is bracketed by the single cuts at the extreme offsets.
+  // The intersection is no larger than either of the extreme single cuts.
   ExactPolyhedron a = uncut, b = uncut;
-  a.clip({Vec3(0.48, 0.6, 0.64).normalized(), 0.55});
-  b.clip({Vec3(0.48, 0.6, 0.64 + 9e-9).normalized(), 0.55});
-  EXPECT_LE(m.volume, std::max(a.mass_properties().volume, b.mass_properties().volume));
+  ASSERT_TRUE(a.clip({Vec3(0.48, 0.6, 0.64).normalized(), 0.55}));
+  ASSERT_TRUE(b.clip({Vec3(0.48, 0.6, 0.64 + 9e-9).normalized(), 0.55 + 9e-12}));
+  EXPECT_LE(m.volume, std::min(a.mass_properties().volume, b.mass_properties().volume));
 }
 
 TEST(CutParticle, PlaneThroughExistingVertexAndEdge) {

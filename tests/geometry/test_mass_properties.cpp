@@ -133,6 +133,11 @@ TEST(MassProperties, DoublePrecisionVersionAgreesWithExact) {
 TEST(ExactPolyhedron, RejectsDegenerateAndOpenInput) {
   const std::vector<Vec3> flat = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.5, 0}};
   EXPECT_THROW(ExactPolyhedron::hull(flat), std::invalid_argument);
+  // A flat hexagon: CGAL returns an open triangulated polygon with 4 faces.
+  std::vector<Vec3> hexagon;
+  for (int i = 0; i < 6; ++i) hexagon.emplace_back(std::cos(i * 1.0471975511965976), std::sin(i * 1.0471975511965976), 0.0);
+  EXPECT_THROW(ExactPolyhedron::hull(hexagon), std::invalid_argument);
+  EXPECT_THROW(ConvexShape::from_points(hexagon), std::invalid_argument);
   const std::vector<Vec3> v = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   const std::vector<std::vector<int>> open = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}};
   EXPECT_THROW(ExactPolyhedron::from_faces(v, open), std::invalid_argument);

@@ -68,7 +68,10 @@ TEST(VolumeValidation, OverlapMakesRemovalSubadditive) {
   const ValidationResult r = run_volume_validation(small_spec(3));
   EXPECT_LT(r.curved_removed.mean, r.independent_caps);
   EXPECT_GT(r.curved_removed.mean, 0.0);
-  EXPECT_NEAR(r.implied_coefficient, r.removed.mean / r.paper.p_all, 1e-15);
+  // The inscribed tessellation's caps are flatter than the ball's: the
+  // polyhedra lose less than the curved bodies, but not much less (42 vertices).
+  EXPECT_LT(r.removed.mean, r.curved_removed.mean);
+  EXPECT_GT(r.removed.mean, 0.8 * r.curved_removed.mean);
 }
 
 TEST(VolumeValidation, IndependentOfThreadCount) {

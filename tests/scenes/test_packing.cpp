@@ -74,6 +74,12 @@ TEST(Packing, TooDenseFailsWithAClearError) {
                PlacementError);
 }
 
+TEST(Packing, TinyBodiesInALargeBoxKeepTheGridSmall) {
+  const Set s = polydisperse(50, 1e-4, 2e-4, 8);
+  const Placement p = place_random(s.radii, s.volumes, Vec3::Zero(), Vec3(1.0, 1.0, 1.0), 1.0, 100, 2);
+  EXPECT_EQ(p.bodies.size(), 50u);
+}
+
 TEST(Packing, UniformRotationIsUniform) {
   // The mean of R e_z over uniform rotations is 0 and E[(R e_z)_z^2] = 1/3.
   Random rng(2);

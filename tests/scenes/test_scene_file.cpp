@@ -50,6 +50,7 @@ TEST(SceneFile, ErrorsNameTheKeyAndTheExpectation) {
   EXPECT_NE(error_of(lib + "[material]\nkn = \"stiff\"\n").find("material.kn: expected a number"), std::string::npos);
   EXPECT_NE(error_of(lib + "[test]\nnormal_stress_kpa = [50, -1]\n").find("test.normal_stress_kpa"), std::string::npos);
   EXPECT_NE(error_of(lib + "[packing]\ninitial_scale = 1.5\n").find("packing.initial_scale"), std::string::npos);
+  EXPECT_NE(error_of(lib + "[packing]\nattempts = 2.7\n").find("packing.attempts: expected an integer"), std::string::npos);
   EXPECT_NE(error_of("[library\n").find("bad_scene.toml:1"), std::string::npos);
   EXPECT_THROW(read_shear_test_spec("/nonexistent/scene.toml"), std::invalid_argument);
 }

@@ -39,7 +39,8 @@ struct ConvexShape {
   /// Index of a vertex maximising direction . v. Hill-climbs over the vertex
   /// adjacency from `hint` (a previous answer makes it O(1) for small motions);
   /// shapes with few vertices are scanned linearly. The maximum is global
-  /// because the shape is convex. `direction` need not be normalised.
+  /// because the shape is convex. `direction` need not be normalised. The
+  /// shape must have vertices.
   std::uint32_t support(const Vec3& direction, std::uint32_t hint = 0) const;
 
   /// Recomputes face planes, adjacency and bounding radius from vertices and faces.

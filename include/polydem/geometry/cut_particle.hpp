@@ -31,7 +31,9 @@ struct ParticleSpec {
 struct CutParticle {
   double radius = 0.0;      ///< radius of the sphere before cutting [m]
   std::uint64_t seed = 0;   ///< seed of this particle's random stream
-  std::vector<CuttingPlane> planes;    ///< as drawn (unit normals, zeta)
+  /// As drawn (unit normals, zeta). A plane that would leave nothing (only
+  /// possible with zeta = 1 and 4+ planes) is drawn again from the same stream.
+  std::vector<CuttingPlane> planes;
   std::vector<HalfSpace> half_spaces;  ///< exactly what was cut, unit radius: normal . x <= offset
   int effective_cuts = 0;   ///< planes that removed material
   /// Exact mass properties in the construction frame (sphere centre at the

@@ -39,6 +39,10 @@ struct CuttingPlane {
 /// (zeta outside (0, 1], negative count, l_min outside [0, 1]).
 std::vector<CuttingPlane> draw_cutting_planes(const CutSpec& spec, Random& rng);
 
+/// Draws plane number k (k fixes Eq. 4's phase shift) from the stream; the
+/// spec must be valid.
+CuttingPlane draw_cutting_plane(const CutSpec& spec, int k, Random& rng);
+
 /// Checks a spec; throws std::invalid_argument naming the bad value.
 void validate(const CutSpec& spec);
 

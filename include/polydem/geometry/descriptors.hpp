@@ -6,10 +6,13 @@
 
 namespace polydem {
 
-/// Long >= intermediate >= short side of a small-volume bounding box [m].
-/// The box is the smallest among boxes with one face flush with a face of the
-/// particle (rotating calipers on that face's projection) and the principal-axis
-/// box; for convex polyhedra this is the minimal box or a close upper bound.
+/// Long >= intermediate >= short side of a small-volume bounding box [m]:
+/// the smallest among boxes with one face flush with a face of the particle
+/// (rotating calipers on that face's projection) and the principal-axis box.
+/// This is an upper bound on the minimal box: the true minimum may instead
+/// have two faces flush with edges (O'Rourke), e.g. a regular tetrahedron's
+/// minimal box is half the volume of its best face-flush box. For cut
+/// spheres, which have many faces, the gap is small.
 struct BoxDimensions {
   double long_dim = 0, intermediate_dim = 0, short_dim = 0;
   Mat3 axes = Mat3::Identity();  ///< columns: long, intermediate, short directions
