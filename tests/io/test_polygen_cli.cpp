@@ -144,3 +144,44 @@ TEST_F(PolygenCli, WritesAllOutputs) {
   // V_s = 0.000216 / 1.35 m^3 at 2650 kg/m^3.
   EXPECT_NEAR(lib.parameters.target_mass, 0.000216 / 1.35 * 2650, 1e-12);
 }
+
+TEST_F(PolygenCli, OptionsReachTheLibrary) {
+  const ToolRun r = polygen(dir_, "generate --gradation " + kTable1 +
+                                      " --mass 0.3 --min-size 5 --fines scale --scale-from 5 --l-min 0.4 --planes 4"
+                                      " --normals uniform --sphere fibonacci --sphere-resolution 60 --sphere-fit"
+                                      " equal-volume --size-by sphere --correction paper --within-class mass-log"
+                                      " --representation clump --clump-spheres 3 --seed 9 --density 2000 --no-vtk"
+                                      " --report rep -o lib.polylib --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(files_in(dir_), (std::vector<std::string>{"lib.polylib", "rep.csv", "rep.svg"}));
+  EXPECT_NE(r.out.find("scale: all sizes divided by k = 1"), std::string::npos) << r.out;
+  const ParticleLibrary lib = read_library_file((dir_ / "lib.polylib").string());
+  const LibraryParameters& p = lib.parameters;
+  EXPECT_EQ(lib.representation, Representation::clump);
+  EXPECT_EQ(p.fines, "scale");
+  EXPECT_DOUBLE_EQ(p.size_divisor, 1.0);  // 5 mm maps to d_min = 5 mm
+  EXPECT_DOUBLE_EQ(p.min_size, 0.005);
+  EXPECT_TRUE(p.zeta_set.empty());
+  EXPECT_DOUBLE_EQ(p.l_min, 0.4);
+  EXPECT_EQ(p.plane_count, 4);
+  EXPECT_EQ(p.normals, "uniform");
+  EXPECT_EQ(p.tessellation, "fibonacci");
+  EXPECT_EQ(p.resolution, 60);
+  EXPECT_EQ(p.fit, "equal-volume");
+  EXPECT_EQ(p.size_by, "sphere");
+  EXPECT_EQ(p.correction, "paper");
+  EXPECT_EQ(p.within_class, "mass-log");
+  EXPECT_EQ(p.clump_spheres, 3);
+  EXPECT_EQ(p.seed, 9u);
+  EXPECT_DOUBLE_EQ(p.density, 2000);
+  ASSERT_FALSE(lib.particles.empty());
+  for (const LibraryParticle& q : lib.particles) {
+    EXPECT_EQ(q.planes.size(), 4u);
+    for (const CuttingPlane& c : q.planes) EXPECT_GE(c.zeta, 0.4);
+    EXPECT_LE(q.clump.size(), 3u);
+    EXPECT_DOUBLE_EQ(q.mass, 2000 * q.volume);
+  }
+  // Classes between 5 mm and 60 mm: the 6 sieves 60 .. 5 mm.
+  ASSERT_EQ(lib.classes.size(), 5u);
+  EXPECT_DOUBLE_EQ(lib.classes.back().lower, 0.005);
+}
