@@ -182,6 +182,11 @@ GeneratedLibrary generate_library(const GenerateSettings& s) {
   rep.paper = polyhedral ? paper_correction(mean_zeta(s.particle.cuts), s.particle.cuts.plane_count, s.paper_factor)
                          : paper_correction(1.0, 0, s.paper_factor);
   const double inflation = rep.paper.inflation();
+  if (s.correction == Correction::paper && rep.paper.p > 0.9)
+    throw std::invalid_argument("--correction paper: Eq. 5-13 gives a removed fraction P = " + std::to_string(rep.paper.p) +
+                                " for " + std::to_string(s.particle.cuts.plane_count) + " planes of mean zeta " +
+                                std::to_string(mean_zeta(s.particle.cuts)) +
+                                ", a " + std::to_string(inflation) + "-fold target: expected P <= 0.9");
 
   const std::size_t nc = rep.classes.size();
   std::vector<ClassSequence> seq(nc);
@@ -193,7 +198,11 @@ GeneratedLibrary generate_library(const GenerateSettings& s) {
     rep.target_mass.push_back(seq[c].target);
     n_none[c] = nominal_prefix(seq[c], seq[c].target, s.density, s);
     n_paper[c] = nominal_prefix(seq[c], seq[c].target * inflation, s.density, s);
-    if (s.build_all_modes) seq[c].want = std::max<std::size_t>({n_none[c], n_paper[c], 1});
+    // The paper's prefix is built for the report only while it stays within a
+    // few times the uncut one (P near 1 inflates it without bound); beyond
+    // that its unbuilt particles are estimated like with build_all_modes off.
+    const bool build_paper = s.correction == Correction::paper || n_paper[c] <= 3 * n_none[c] + 16;
+    if (s.build_all_modes) seq[c].want = std::max<std::size_t>({n_none[c], build_paper ? n_paper[c] : 0, 1});
     else if (s.correction == Correction::none) seq[c].want = std::max<std::size_t>(n_none[c], 1);
     else if (s.correction == Correction::paper) seq[c].want = std::max<std::size_t>(n_paper[c], 1);
     else seq[c].want = std::max<std::size_t>(4, n_none[c] * 4 / 5);

@@ -110,6 +110,7 @@ TEST_F(PolygenCli, BadOptions) {
   expect_bad(g + "--mass 1 --density 0", "--density 0");
   expect_bad(g + "--mass 1 --planes abc", "--planes");
   expect_bad(g + "--mass 1 --representation clump --clump-spheres 0", "--clump-spheres 0");
+  expect_bad(g + "--mass 1 --correction paper --planes 4 --l-min 0.4", "expected P <= 0.9");
   expect_bad(g + "--mass 1 --fines scale --scale-from 80", "scale-from size 80 mm is outside the curve");
 }
 
@@ -147,9 +148,9 @@ TEST_F(PolygenCli, WritesAllOutputs) {
 
 TEST_F(PolygenCli, OptionsReachTheLibrary) {
   const ToolRun r = polygen(dir_, "generate --gradation " + kTable1 +
-                                      " --mass 0.3 --min-size 5 --fines scale --scale-from 5 --l-min 0.4 --planes 4"
+                                      " --mass 0.15 --min-size 5 --fines scale --scale-from 5 --l-min 0.4 --planes 4"
                                       " --normals uniform --sphere fibonacci --sphere-resolution 60 --sphere-fit"
-                                      " equal-volume --size-by sphere --correction paper --within-class mass-log"
+                                      " equal-volume --size-by sphere --correction none --within-class mass-log"
                                       " --representation clump --clump-spheres 3 --seed 9 --density 2000 --no-vtk"
                                       " --report rep -o lib.polylib --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -169,7 +170,7 @@ TEST_F(PolygenCli, OptionsReachTheLibrary) {
   EXPECT_EQ(p.resolution, 60);
   EXPECT_EQ(p.fit, "equal-volume");
   EXPECT_EQ(p.size_by, "sphere");
-  EXPECT_EQ(p.correction, "paper");
+  EXPECT_EQ(p.correction, "none");
   EXPECT_EQ(p.within_class, "mass-log");
   EXPECT_EQ(p.clump_spheres, 3);
   EXPECT_EQ(p.seed, 9u);
