@@ -42,8 +42,8 @@ Placement place_random(std::span<const double> radii, std::span<const double> vo
   const double cell = std::max(2 * rmax, std::cbrt(extent.prod() / static_cast<double>(n)));
   const Eigen::Vector3i dims = (extent / cell).array().ceil().cast<int>().cwiseMax(1);
   std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(dims.prod()));
-  auto cell_of = [&](const Vec3& x) {
-    Eigen::Vector3i c = ((x - lo) / cell).array().floor().cast<int>();
+  auto cell_of = [&](const Vec3& x) -> Eigen::Vector3i {  // a value, not an expression on a local
+    const Eigen::Vector3i c = ((x - lo) / cell).array().floor().cast<int>();
     return c.cwiseMax(0).cwiseMin(dims - Eigen::Vector3i::Ones());
   };
   auto cell_index = [&](const Eigen::Vector3i& c) { return (static_cast<std::size_t>(c.z()) * dims.y() + c.y()) * dims.x() + c.x(); };
