@@ -15,6 +15,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <array>
+#include <string>
 #include <tuple>
 #include <unordered_map>
 
@@ -159,21 +160,24 @@ void hull_faces(std::span<const Vec3> points, double plane_tolerance, std::vecto
     next_in_group[g][vindex[mesh.source(h).idx()]] = vindex[mesh.target(h).idx()];
   }
   out_faces.clear();
-  for (auto& [g, next] : next_in_group) {
-    std::vector<int> loop;
-    const int start = std::min_element(next.begin(), next.end())->first;
-    int v = start;
-    do {
-      loop.push_back(v);
-      auto it = next.find(v);
-      if (it == next.end() || loop.size() > next.size())
-        throw std::logic_error("convex hull: face boundary is not a simple loop");
-      v = it->second;
-    } while (v != start);
-    if (loop.size() != next.size()) throw std::logic_error("convex hull: face with several boundary loops");
-    out_faces.push_back(std::move(loop));
-  }
+  for (const auto& [g, next] : next_in_group) out_faces.push_back(chain_loop(next, "convex hull face"));
   canonicalize(out_vertices, out_faces);
+}
+
+std::vector<int> chain_loop(const std::unordered_map<int, int>& next, const char* what) {
+  if (next.empty()) throw std::logic_error(std::string(what) + ": empty boundary");
+  std::vector<int> loop;
+  const int start = std::min_element(next.begin(), next.end())->first;
+  int v = start;
+  do {
+    loop.push_back(v);
+    auto it = next.find(v);
+    if (it == next.end() || loop.size() > next.size())
+      throw std::logic_error(std::string(what) + ": boundary is not a simple loop");
+    v = it->second;
+  } while (v != start);
+  if (loop.size() != next.size()) throw std::logic_error(std::string(what) + ": boundary has several loops");
+  return loop;
 }
 
 }  // namespace polydem::detail

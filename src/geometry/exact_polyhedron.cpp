@@ -349,17 +349,7 @@ bool ExactPolyhedron::clip(const HalfSpace& h) {
     faces.push_back(std::move(out));
   }
   if (cap_next.size() < 3) throw std::logic_error("clip: degenerate cap face");
-  std::vector<int> cap;
-  const int start = std::min_element(cap_next.begin(), cap_next.end())->first;
-  int v = start;
-  do {
-    cap.push_back(v);
-    auto it = cap_next.find(v);
-    if (it == cap_next.end() || cap.size() > cap_next.size()) throw std::logic_error("clip: open cap boundary");
-    v = it->second;
-  } while (v != start);
-  if (cap.size() != cap_next.size()) throw std::logic_error("clip: cap boundary is not one loop");
-  faces.push_back(std::move(cap));
+  faces.push_back(detail::chain_loop(cap_next, "clip: cap face"));
   m.faces = std::move(faces);
   m.compact();
   return true;
