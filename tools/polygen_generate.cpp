@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,7 @@ struct Options {
   int threads = 0;
   std::optional<double> max_memory_gb;
   bool quiet = false;
+  bool force = false;
 };
 
 
@@ -233,6 +235,12 @@ int run(const Options& o) {
   // error the destructors remove the temporary files.
   const std::string vtk_path = o.vtk.empty() ? replace_extension(o.output, ".vtp") : o.vtk;
   const std::string report_base = o.report.empty() ? replace_extension(o.output, "") + ".report" : o.report;
+  std::vector<std::string> outputs = {o.output, report_base + ".csv", report_base + ".svg"};
+  if (!o.no_vtk) outputs.push_back(vtk_path);
+  std::error_code ec;
+  for (const std::string& path : outputs)
+    if (std::filesystem::exists(path, ec) && !o.force)
+      throw cli::InputError(path + ": exists; expected a new file name (--force replaces it)");
   AtomicFile library_file(o.output);
   std::unique_ptr<AtomicFile> vtk_file;
   if (!o.no_vtk) vtk_file = std::make_unique<AtomicFile>(vtk_path);
@@ -246,12 +254,22 @@ int run(const Options& o) {
   bar.finish(std::to_string(g.report.particles_built) + " particles built, " +
              std::to_string(g.library.particles.size()) + " in the library");
 
+  // Every file is written and synced (close) before any replaces its target:
+  // a full disk or a file size limit leaves all earlier outputs as they were.
   write_library(g.library, library_file.stream(), library_encoding_for(o.output));
+  library_file.close();
   write_report_csv(g.report, csv_file.stream());
+  csv_file.close();
   write_report_svg(g.report, svg_file.stream());
+  svg_file.close();
   if (vtk_file) {
-    // The VTK writer stages its own temporary file; write it to ours and commit.
-    write_library_vtp(g.library, vtk_file->temp_path().string());
+    // The VTK writer stages its own temporary file; it writes to ours.
+    try {
+      write_library_vtp(g.library, vtk_file->temp_path().string());
+    } catch (const std::runtime_error& e) {  // it names our temporary file
+      throw std::runtime_error("cannot write '" + vtk_path + "' (" + e.what() + ")");
+    }
+    vtk_file->close();
   }
   library_file.commit();
   csv_file.commit();
@@ -301,6 +319,7 @@ Command add_generate(CLI::App& app) {
   sub->add_option("--seed", o->seed, "random seed (particle i of class c uses stream_seed(stream_seed(seed, c), i))")->capture_default_str();
   sub->add_option("--threads", o->threads, "worker threads (0: all cores); results do not depend on it")->capture_default_str();
   sub->add_option("--max-memory", o->max_memory_gb, "refuse a library whose estimated memory exceeds this [GB] [default: half of the physical memory]");
+  sub->add_flag("--force", o->force, "replace existing output files (the library, .vtp and report)");
   sub->add_flag("-q,--quiet", o->quiet, "no progress bar on stderr");
   return [o] { return run(*o); };
 }

@@ -1,6 +1,7 @@
 #pragma once
 // VTK units only: the one way polydem writes a vtkPolyData (XML, appended raw
 // data) through an AtomicFile.
+#include <vtkErrorCode.h>
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataWriter.h>
 #include <vtkNew.h>
@@ -20,7 +21,14 @@ inline void write_polydata(vtkPolyData* data, AtomicFile& file, const std::strin
   writer->SetInputData(data);
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();
-  if (writer->Write() != 1) throw std::runtime_error("writing '" + path + "' (VTK) failed");
+  if (writer->Write() != 1) {
+    // vtkErrorCode's names live in a library polydem does not link.
+    const unsigned long code = writer->GetErrorCode();
+    const std::string why = code == vtkErrorCode::OutOfDiskSpaceError  ? "a write failed (disk full or file too large)"
+                            : code == vtkErrorCode::CannotOpenFileError ? "cannot open the file"
+                                                                        : "VTK error code " + std::to_string(code);
+    throw std::runtime_error("cannot write '" + path + "' (VTK): " + why);
+  }
   file.commit();
 }
 

@@ -1,10 +1,13 @@
 // polygen generate from the outside: bad input exits with code 2, a one-line
 // message naming the value, and no output file; good input writes all outputs.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "fixtures.hpp"
@@ -29,9 +32,11 @@ std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-/// Runs polygen with `args` in `dir`; output files go to dir/out.*.
-ToolRun polygen(const std::filesystem::path& dir, const std::string& args) {
-  const std::string cmd = "cd '" + dir.string() + "' && '" + kPolygen + "' " + args + " > stdout.txt 2> stderr.txt";
+/// Runs polygen with `args` in `dir`; output files go to dir/out.*. `shell`
+/// runs first in the same shell (e.g. a ulimit).
+ToolRun polygen(const std::filesystem::path& dir, const std::string& args, const std::string& shell = "") {
+  const std::string cmd = "cd '" + dir.string() + "' && " + shell + " '" + kPolygen + "' " + args +
+                          " > stdout.txt 2> stderr.txt";
   const int status = std::system(cmd.c_str());
   ToolRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -266,4 +271,140 @@ TEST_F(PolygenCli, CborOutputAndConvert) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("missing.polylib: cannot open the library file"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "x.cbor"));
+}
+
+namespace {
+
+/// Each file's bytes and inode: a file replaced by a rename has a new inode
+/// even when its bytes are the same.
+struct FileState {
+  std::string bytes;
+  ino_t inode = 0;
+  bool operator==(const FileState&) const = default;
+};
+
+std::map<std::string, FileState> snapshot(const std::filesystem::path& dir) {
+  std::map<std::string, FileState> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    struct stat st {};
+    if (!e.is_regular_file() || ::stat(e.path().c_str(), &st) != 0) continue;
+    out[e.path().filename().string()] = {slurp(e.path()), st.st_ino};
+  }
+  return out;
+}
+
+const std::string kSmall = "--gradation " + kTable1 + " --mass 0.05 --sphere-resolution 0 -q";
+// A file size limit (RLIMIT_FSIZE, a stand-in for a full disk: writes past it
+// fail with EFBIG) well below the library's ~18 kB, with SIGXFSZ ignored so
+// that the write fails instead of killing the process. dash counts 512-byte
+// blocks, bash 1024: 4 or 8 kB.
+const std::string kFileLimit = "ulimit -f 8 && trap '' XFSZ &&";
+
+}  // namespace
+
+// Issue 11: an existing output is never silently replaced.
+TEST_F(PolygenCli, RefusesToReplaceOutputsWithoutForce) {
+  ASSERT_EQ(polygen(dir_, "generate " + kSmall + " -o out.polylib").code, 0);
+  const auto before = snapshot(dir_);
+  ASSERT_EQ(before.size(), 4u);
+  ToolRun r = polygen(dir_, "generate " + kSmall + " -o out.polylib");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("out.polylib: exists; expected a new file name (--force replaces it)"), std::string::npos) << r.err;
+  EXPECT_EQ(snapshot(dir_), before);
+  // Any one of the four outputs is enough to refuse.
+  std::filesystem::remove(dir_ / "out.polylib");
+  r = polygen(dir_, "generate " + kSmall + " -o out.polylib");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("out.report.csv: exists"), std::string::npos) << r.err;
+  r = polygen(dir_, "generate " + kSmall + " -o out.polylib --force");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto after = snapshot(dir_);
+  ASSERT_EQ(after.size(), 4u);
+  // Same seed, same bytes, but the files still there were replaced (new
+  // inodes; the removed library's inode may be reused).
+  for (const auto& [name, state] : after) {
+    EXPECT_EQ(state.bytes, before.at(name).bytes) << name;
+    if (name != "out.polylib") EXPECT_NE(state.inode, before.at(name).inode) << name;
+  }
+}
+
+// Issue 11: a write that fails (here a file size limit) exits non-zero naming
+// the file, leaves every earlier output as it was (same inode, same bytes)
+// and no temporary file; generate and convert.
+TEST_F(PolygenCli, FailedWriteLeavesEarlierOutputs) {
+  ASSERT_EQ(polygen(dir_, "generate " + kSmall + " -o out.polylib").code, 0);
+  ASSERT_EQ(polygen(dir_, "convert out.polylib conv.polylib.cbor").code, 0);
+  const auto before = snapshot(dir_);
+  ASSERT_EQ(before.size(), 5u);
+  ASSERT_GT(before.at("out.polylib").bytes.size(), 12000u);  // over the limit (both shells)
+  ToolRun r = polygen(dir_, "generate " + kSmall + " -o out.polylib --force", kFileLimit);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("polygen: failed: cannot write 'out.polylib': File too large"), std::string::npos) << r.err;
+  EXPECT_EQ(snapshot(dir_), before);
+  r = polygen(dir_, "convert --force out.polylib conv.polylib.cbor", kFileLimit);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot write 'conv.polylib.cbor': File too large"), std::string::npos) << r.err;
+  EXPECT_EQ(snapshot(dir_), before);
+  // The same commands without the limit do replace the files (the test can fail).
+  ASSERT_EQ(polygen(dir_, "convert --force out.polylib conv.polylib.cbor").code, 0);
+  EXPECT_NE(snapshot(dir_).at("conv.polylib.cbor").inode, before.at("conv.polylib.cbor").inode);
+}
+
+// Unwritable places: a "directory" that is a regular file (ENOTDIR), /proc and
+// /sys (no new files even for root). Refused before any work (exit 2).
+TEST_F(PolygenCli, UnwritableOutputDirectories) {
+  write(dir_ / "plain", "x");
+  for (const std::string& out : {std::string("plain/out.polylib"), std::string("/proc/out.polylib"),
+                                 std::string("/sys/out.polylib")}) {
+    SCOPED_TRACE(out);
+    const ToolRun r = polygen(dir_, "generate " + kSmall + " -o " + out);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("output '" + out + "': cannot create a file in directory"), std::string::npos) << r.err;
+    EXPECT_EQ(files_in(dir_), std::vector<std::string>{"plain"});
+  }
+  const ToolRun r = polygen(dir_, "generate " + kSmall + " -o plain/out.polylib");
+  EXPECT_NE(r.err.find("Not a directory"), std::string::npos) << r.err;
+}
+
+// A real full disk: a small tmpfs holding an earlier library, filled until the
+// new library's temporary file fits but the next output does not. Nothing is
+// replaced (all outputs are written before any is renamed), no temporary file
+// stays. Needs mount (root or CAP_SYS_ADMIN); skipped where not permitted.
+TEST_F(PolygenCli, FullDiskLeavesEarlierOutputs) {
+  const std::filesystem::path mnt = dir_ / "mnt";
+  std::filesystem::create_directory(mnt);
+  if (std::system(("mount -t tmpfs -o size=1m tmpfs '" + mnt.string() + "' 2> /dev/null").c_str()) != 0)
+    GTEST_SKIP() << "mount -t tmpfs is not permitted here (needs root or CAP_SYS_ADMIN)";
+  struct Unmount {
+    std::string dir;
+    ~Unmount() { (void)std::system(("umount '" + dir + "'").c_str()); }
+  } unmount{mnt.string()};
+  ASSERT_EQ(polygen(dir_, "generate " + kSmall + " -o mnt/out.polylib").code, 0);
+  const auto before = snapshot(mnt);
+  ASSERT_EQ(before.size(), 4u);
+  // Leave room for the library (rounded up to 4 kB pages) and 4 kB more: the
+  // report .csv fits, the .svg (6 kB) does not.
+  struct statvfs fs {};
+  ASSERT_EQ(::statvfs(mnt.c_str(), &fs), 0);
+  const std::size_t page = 4096, lib = before.at("out.polylib").bytes.size();
+  const std::size_t room = (lib + page - 1) / page * page + page;
+  const std::size_t free = static_cast<std::size_t>(fs.f_bavail) * fs.f_frsize;
+  ASSERT_GT(free, room);
+  {
+    std::ofstream fill(mnt / "fill", std::ios::binary);
+    fill << std::string(free - room, 'x');
+  }
+  ToolRun r = polygen(dir_, "generate " + kSmall + " -o mnt/out.polylib --force");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("'mnt/out.polylib'"), std::string::npos) << "the library should have fit: " << r.err;
+  EXPECT_NE(r.err.find("cannot write 'mnt/out."), std::string::npos) << r.err;
+  auto after = snapshot(mnt);
+  after.erase("fill");
+  EXPECT_EQ(after, before);
+  // With room again, --force replaces them.
+  std::filesystem::remove(mnt / "fill");
+  r = polygen(dir_, "generate " + kSmall + " -o mnt/out.polylib --force");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(snapshot(mnt).at("out.polylib").inode, before.at("out.polylib").inode);
 }
