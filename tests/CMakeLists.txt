@@ -49,6 +49,11 @@ add_test(NAME kill_and_resume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/kill_resume.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(kill_and_resume PROPERTIES LABELS "tools;slow" TIMEOUT 900)
 
+# A failed rewrite (file size limit, full tmpfs) leaves an earlier run's results.
+add_test(NAME full_disk_keeps_results
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/full_disk.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(full_disk_keeps_results PROPERTIES LABELS tools TIMEOUT 300)
+
 # The paper's finding: spheres shear weaker than polyhedra of the same gradation.
 add_test(NAME paper_finding_spheres_weaker
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/paper_finding.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
