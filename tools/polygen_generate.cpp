@@ -56,6 +56,7 @@ struct Options {
   std::string seed = "1";
   int threads = 0;
   std::optional<double> max_memory_gb;
+  bool allow_short_classes = false;
   bool quiet = false;
   bool force = false;
 };
@@ -91,6 +92,47 @@ void check_memory(const GenerateSettings& s, const Options& o) {
   if (o.max_memory_gb) os << "--max-memory";
   else os << "half of the " << physical / gb << " GB of physical memory; --max-memory GB raises it";
   os << "): reduce the amount or the sphere resolution";
+  throw cli::InputError(os.str());
+}
+
+/// x rounded up to 3 significant digits.
+double round_up3(double x) {
+  if (!(x > 0) || !std::isfinite(x)) return x;
+  const double scale = std::pow(10.0, std::floor(std::log10(x)) - 2);
+  return std::ceil(x / scale * (1 - 1e-12)) * scale;
+}
+
+/// Refuses an amount too small for some class to hold one particle (the
+/// library would miss that class's share), naming the class, its share, the
+/// mass of one particle and the smallest amount that holds one; with
+/// --allow-short-classes, the same as a warning on stderr.
+void check_classes_hold_a_particle(const GenerateSettings& s, const Options& o) {
+  const std::vector<ClassShortfall> short_classes = classes_short_of_one_particle(s);
+  if (short_classes.empty()) return;
+  const ClassShortfall* worst = &short_classes.front();
+  for (const ClassShortfall& f : short_classes)
+    if (f.amount_factor > worst->amount_factor) worst = &f;
+  const SizeClass& c = s.gradation.classes[worst->index];
+  std::ostringstream os;
+  os.precision(3);
+  os << "class " << fmt(c.upper * 1e3) << "-" << fmt(c.lower * 1e3) << " mm: its share of "
+     << (o.mass ? "--mass " + fmt(*o.mass) : "--box " + o.box) << " is " << worst->target_mass
+     << " kg, less than one particle of the class (" << worst->particle_mass << " kg on average, "
+     << worst->smallest_mass << " kg at " << fmt(c.lower * 1e3) << " mm, at " << fmt(s.density) << " kg/m^3)";
+  if (short_classes.size() > 1) os << " (" << short_classes.size() - 1 << " more class(es) too)";
+  os << ": the library would miss up to " << 100 * c.fraction << " % of its mass; ";
+  if (o.mass) {
+    os << "--mass " << round_up3(*o.mass * worst->amount_factor) << " or more holds one";
+  } else {
+    const Vec3 box = parse_box(o.box) * std::cbrt(worst->amount_factor);
+    os << "--box " << round_up3(box.x()) << "x" << round_up3(box.y()) << "x" << round_up3(box.z())
+       << " or larger holds one";
+  }
+  if (o.allow_short_classes) {
+    std::fprintf(stderr, "polygen: WARNING: %s (accepted: --allow-short-classes)\n", os.str().c_str());
+    return;
+  }
+  os << " (--allow-short-classes accepts the shortfall)";
   throw cli::InputError(os.str());
 }
 
@@ -231,6 +273,7 @@ GenerateSettings settings_from(const Options& o) {
 int run(const Options& o) {
   GenerateSettings s = settings_from(o);
   check_memory(s, o);
+  check_classes_hold_a_particle(s, o);
   // Stage every output first: a bad directory fails before the work, and on any
   // error the destructors remove the temporary files.
   const std::string vtk_path = o.vtk.empty() ? replace_extension(o.output, ".vtp") : o.vtk;
@@ -319,6 +362,7 @@ Command add_generate(CLI::App& app) {
   sub->add_option("--seed", o->seed, "random seed (particle i of class c uses stream_seed(stream_seed(seed, c), i))")->capture_default_str();
   sub->add_option("--threads", o->threads, "worker threads (0: all cores); results do not depend on it")->capture_default_str();
   sub->add_option("--max-memory", o->max_memory_gb, "refuse a library whose estimated memory exceeds this [GB] [default: half of the physical memory]");
+  sub->add_flag("--allow-short-classes", o->allow_short_classes, "accept (with a warning) an amount too small for some class to hold one particle");
   sub->add_flag("--force", o->force, "replace existing output files (the library, .vtp and report)");
   sub->add_flag("-q,--quiet", o->quiet, "no progress bar on stderr");
   return [o] { return run(*o); };

@@ -58,4 +58,21 @@ GenerationEstimate estimate_generation(const GenerateSettings& s) {
   return e;
 }
 
+std::vector<ClassShortfall> classes_short_of_one_particle(const GenerateSettings& s) {
+  std::vector<ClassShortfall> out;
+  for (std::size_t i = 0; i < s.gradation.classes.size(); ++i) {
+    const SizeClass& c = s.gradation.classes[i];
+    const double a = c.lower * (1 + s.class_margin), b = c.upper * (1 - s.class_margin);
+    if (!(a > 0 && a < b) || !(c.fraction > 0)) continue;
+    ClassShortfall f;
+    f.index = i;
+    f.target_mass = c.fraction * s.amount.solid_mass;
+    f.particle_mass = s.density * std::numbers::pi / 6 * mean_cube(a, b, s.within_class);
+    f.smallest_mass = s.density * std::numbers::pi / 6 * a * a * a;
+    f.amount_factor = f.particle_mass / f.target_mass;
+    if (f.target_mass < f.particle_mass) out.push_back(f);
+  }
+  return out;
+}
+
 }  // namespace polydem

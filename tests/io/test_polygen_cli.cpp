@@ -5,6 +5,7 @@
 #include <sys/statvfs.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -70,7 +71,9 @@ class PolygenCli : public ::testing::Test {
   /// file other than `inputs` left in the directory.
   void expect_bad(const std::string& args, const std::string& expected, std::vector<std::string> inputs = {}) {
     SCOPED_TRACE(args);
-    const ToolRun r = polygen(dir_, args + " -o out.polylib --quiet");
+    ToolRun r = polygen(dir_, args + " -o out.polylib --quiet");
+    // A warning (--allow-short-classes) may come first.
+    while (r.err.rfind("polygen: WARNING: ", 0) == 0) r.err.erase(0, r.err.find('\n') + 1);
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
     EXPECT_EQ(r.err.rfind("polygen: error: ", 0), 0u) << r.err;
@@ -117,7 +120,7 @@ TEST_F(PolygenCli, MissingAndAbsurdGradationFiles) {
 // docs/reliability.md: --seed -1 wrapped to 2^64 - 1, --threads -3 ran as all
 // cores, --planes 100000 did not name the option.
 TEST_F(PolygenCli, SeedThreadsAndPlaneCounts) {
-  const std::string g = "generate --gradation " + kTable1 + " --mass 1 ";
+  const std::string g = "generate --allow-short-classes --gradation " + kTable1 + " --mass 1 ";
   expect_bad(g + "--seed -1", "--seed -1: expected a whole number in 0 .. 18446744073709551615");
   expect_bad(g + "--seed 18446744073709551616", "--seed 18446744073709551616: expected a whole number");
   expect_bad(g + "--seed 1.5", "--seed 1.5: expected a whole number");
@@ -126,7 +129,7 @@ TEST_F(PolygenCli, SeedThreadsAndPlaneCounts) {
   expect_bad(g + "--threads 100000", "--threads 100000: expected 0 (all cores)");
   expect_bad(g + "--planes 100000", "--planes 100000: expected at most 1000 cutting planes");
   // The largest seed is accepted and reaches the library.
-  const ToolRun r = polygen(dir_, "generate --gradation " + kTable1 +
+  const ToolRun r = polygen(dir_, "generate --allow-short-classes --gradation " + kTable1 +
                                       " --mass 0.05 --sphere-resolution 1 --seed 18446744073709551615 --no-vtk"
                                       " -o lib.polylib -q");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -134,7 +137,7 @@ TEST_F(PolygenCli, SeedThreadsAndPlaneCounts) {
 }
 
 TEST_F(PolygenCli, BadOptions) {
-  const std::string g = "generate --gradation " + kTable1 + " ";
+  const std::string g = "generate --allow-short-classes --gradation " + kTable1 + " ";
   expect_bad(g + "--mass 1 --min-size 70", "--min-size 70:");
   expect_bad(g + "--mass 1 --min-size 70", "outside the curve");
   expect_bad(g + "--mass 1 --min-size 0.01", "outside the curve");
@@ -161,7 +164,7 @@ TEST_F(PolygenCli, BadOptions) {
 // Issue 11: --mass 1e9 was killed by the kernel at 21 GB. Now refused before
 // anything is drawn, naming the estimate, the limit and how to raise it.
 TEST_F(PolygenCli, RefusesWhatCannotFit) {
-  const std::string g = "generate --gradation " + kTable1 + " ";
+  const std::string g = "generate --allow-short-classes --gradation " + kTable1 + " ";
   expect_bad(g + "--mass 1e9", "--mass 1e+09: about 1.4");
   expect_bad(g + "--mass 1e9", "GB of physical memory; --max-memory GB raises it");
   // ~2800 candidates of ~31 kB each (measured) exceed 50 MB.
@@ -172,7 +175,7 @@ TEST_F(PolygenCli, RefusesWhatCannotFit) {
 }
 
 TEST_F(PolygenCli, MissingOutputDirectory) {
-  const ToolRun r = polygen(dir_, "generate --gradation " + kTable1 + " --mass 1 -o nodir/out.polylib --quiet");
+  const ToolRun r = polygen(dir_, "generate --allow-short-classes --gradation " + kTable1 + " --mass 1 -o nodir/out.polylib --quiet");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("nodir"), std::string::npos) << r.err;
   EXPECT_TRUE(files_in(dir_).empty());
@@ -188,7 +191,7 @@ TEST_F(PolygenCli, HelpListsOptionsWithDefaults) {
 }
 
 TEST_F(PolygenCli, WritesAllOutputs) {
-  const ToolRun r = polygen(dir_, "generate --gradation " + kTable1 +
+  const ToolRun r = polygen(dir_, "generate --allow-short-classes --gradation " + kTable1 +
                                   " --box 0.06x0.06x0.06 --void-ratio 0.35 --min-size 10 --sphere-resolution 1 "
                                   "-o out.polylib --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -204,7 +207,7 @@ TEST_F(PolygenCli, WritesAllOutputs) {
 }
 
 TEST_F(PolygenCli, OptionsReachTheLibrary) {
-  const ToolRun r = polygen(dir_, "generate --gradation " + kTable1 +
+  const ToolRun r = polygen(dir_, "generate --allow-short-classes --gradation " + kTable1 +
                                       " --mass 0.15 --min-size 5 --fines scale --scale-from 5 --l-min 0.4 --planes 4"
                                       " --normals uniform --sphere fibonacci --sphere-resolution 60 --sphere-fit"
                                       " equal-volume --size-by sphere --correction none --within-class mass-log"
@@ -247,7 +250,7 @@ TEST_F(PolygenCli, OptionsReachTheLibrary) {
 // -o NAME.polylib.cbor writes CBOR; convert goes both ways, refuses to replace
 // an existing output without --force, and JSON -> CBOR -> JSON is byte-identical.
 TEST_F(PolygenCli, CborOutputAndConvert) {
-  ToolRun r = polygen(dir_, "generate --gradation " + kTable1 +
+  ToolRun r = polygen(dir_, "generate --allow-short-classes --gradation " + kTable1 +
                                 " --mass 0.3 --min-size 20 --sphere-resolution 0 -o lib.polylib.cbor -q");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(files_in(dir_), (std::vector<std::string>{"lib.polylib.cbor", "lib.report.csv", "lib.report.svg", "lib.vtp"}));
@@ -293,7 +296,7 @@ std::map<std::string, FileState> snapshot(const std::filesystem::path& dir) {
   return out;
 }
 
-const std::string kSmall = "--gradation " + kTable1 + " --mass 0.05 --sphere-resolution 0 -q";
+const std::string kSmall = "--allow-short-classes --gradation " + kTable1 + " --mass 0.05 --sphere-resolution 0 -q";
 // A file size limit (RLIMIT_FSIZE, a stand-in for a full disk: writes past it
 // fail with EFBIG) well below the library's ~18 kB, with SIGXFSZ ignored so
 // that the write fails instead of killing the process. dash counts 512-byte
@@ -407,4 +410,42 @@ TEST_F(PolygenCli, FullDiskLeavesEarlierOutputs) {
   r = polygen(dir_, "generate " + kSmall + " -o mnt/out.polylib --force");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(snapshot(mnt).at("out.polylib").inode, before.at("out.polylib").inode);
+}
+
+// docs/reliability.md: sizes [200, 60, ...] mm passing [100, 50, ...] % with
+// --mass 1 gave exit 0 and a library 57 % short: the 200-60 mm class's 0.5 kg
+// cannot hold one particle. Refused, naming the class, its share, one
+// particle's mass (rho pi E[d^3] / 6 for log-uniform sizes, computed here) and
+// the smallest amount that holds one; --allow-short-classes accepts it loudly.
+TEST_F(PolygenCli, AmountTooSmallForAClass) {
+  write(dir_ / "big.toml", "sizes_mm = [200, 60, 50, 40, 30, 20, 10]\npassing_percent = [100, 50, 40, 30, 15, 5, 0]\n");
+  const double a = 0.06 * 1.001, b = 0.2 * 0.999;  // the class margin
+  const double one = 2650 * M_PI / 6 * (b * b * b - a * a * a) / (3 * std::log(b / a));  // 2.99 kg
+  std::ostringstream os;
+  os.precision(3);
+  os << "class 200-60 mm: its share of --mass 1 is 0.5 kg, less than one particle of the class (" << one
+     << " kg on average, " << 2650 * M_PI / 6 * a * a * a << " kg at 60 mm, at 2650 kg/m^3) (2 more class(es) too)"
+     << ": the library would miss up to 50 % of its mass; --mass " << std::ceil(one / 0.5 * 100) / 100
+     << " or more holds one (--allow-short-classes accepts the shortfall)";
+  expect_bad("generate --gradation big.toml --mass 1", os.str(), {"big.toml"});
+  write(dir_ / "big.toml", "sizes_mm = [200, 60, 50, 40, 30, 20, 10]\npassing_percent = [100, 50, 40, 30, 15, 5, 0]\n");
+  // The suggested amount passes the check, a little less does not.
+  const std::string at = "generate --gradation big.toml --no-vtk -q -o ok.polylib --sphere-resolution 0 --mass ";
+  const double needed = std::ceil(one / 0.5 * 100) / 100;
+  ToolRun r = polygen(dir_, at + std::to_string(needed - 0.02));
+  EXPECT_EQ(r.code, 2) << r.err;
+  r = polygen(dir_, at + std::to_string(needed));
+  EXPECT_EQ(r.code, 0) << r.err;
+  // A box: its sides scaled by the cube root of the same factor.
+  r = polygen(dir_, "generate --gradation " + kTable1 + " --box 0.05x0.05x0.05 --void-ratio 0.35 -o box.polylib -q");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("class 60-50 mm: its share of --box 0.05x0.05x0.05 is 0.0256 kg"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--box 0.105x0.105x0.105 or larger holds one"), std::string::npos) << r.err;
+  // Accepted with the option: a warning on stderr, exit 0, the library short.
+  r = polygen(dir_, "generate --gradation big.toml --mass 1 --allow-short-classes --no-vtk -q -o short.polylib");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.rfind("polygen: WARNING: class 200-60 mm: its share of --mass 1 is 0.5 kg", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("(accepted: --allow-short-classes)"), std::string::npos) << r.err;
+  const ParticleLibrary lib = read_library_file((dir_ / "short.polylib").string());
+  EXPECT_EQ(lib.classes.front().count, 0u);
 }

@@ -27,7 +27,7 @@ std::string slurp(const std::filesystem::path& p) {
 std::filesystem::path run(const std::filesystem::path& root, const std::string& tag, int seed, int threads) {
   const auto dir = root / tag;
   std::filesystem::create_directories(dir);
-  const std::string cmd = "cd '" + dir.string() + "' && '" + kPolygen + "' generate --gradation '" + kTable1 +
+  const std::string cmd = "cd '" + dir.string() + "' && '" + kPolygen + "' generate --allow-short-classes --gradation '" + kTable1 +
                           "' --mass 1.5 --seed " + std::to_string(seed) + " --threads " + std::to_string(threads) +
                           " -q -o lib.polylib > stdout.txt 2> stderr.txt";
   const int status = std::system(cmd.c_str());

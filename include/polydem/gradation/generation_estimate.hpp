@@ -2,6 +2,9 @@
 // What generate_library will need, known before it draws a single size: the
 // expected particle counts from the class targets and the mean nominal mass
 // of the within-class distribution, and the memory they take.
+#include <cstddef>
+#include <vector>
+
 #include "polydem/gradation/generator.hpp"
 
 namespace polydem {
@@ -22,5 +25,20 @@ struct GenerationEstimate {
 /// of percent (the exact volume ratio is measured, not known, beforehand).
 /// Memory per built candidate was measured on Table 1 (see the .cpp).
 GenerationEstimate estimate_generation(const GenerateSettings& s);
+
+/// A class whose share of the amount is less than one particle of the class.
+struct ClassShortfall {
+  std::size_t index = 0;       ///< into s.gradation.classes
+  double target_mass = 0;      ///< fraction x solid mass [kg]
+  double particle_mass = 0;    ///< rho pi E[d^3] / 6 of the within-class distribution [kg]
+  double smallest_mass = 0;    ///< rho pi a^3 / 6 at the class's lowest drawn size a [kg]
+  double amount_factor = 0;    ///< particle_mass / target_mass: the amount must grow by this
+};
+
+/// Every class with target_mass < particle_mass (by nominal, uncut sphere
+/// mass): it cannot hold one particle on average, and gets none when its first
+/// drawn particle weighs more than twice its share (the nearest-prefix rule),
+/// so the library falls short of the target by about that class's share.
+std::vector<ClassShortfall> classes_short_of_one_particle(const GenerateSettings& s);
 
 }  // namespace polydem
