@@ -121,7 +121,7 @@ LibraryParameters library_parameters(const GenerateSettings& s, const GradationR
   pr.porosity = s.amount.porosity;
   pr.paper_factor = s.paper_factor;
   pr.paper_p = rep.paper.p;
-  pr.sieve_directions = 200;
+  pr.sieve_rel_tol = kSieveRelTol;
   return pr;
 }
 

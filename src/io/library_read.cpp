@@ -99,7 +99,7 @@ struct Where {
   }
 };
 
-LibraryParameters read_parameters(const json& j, const Where& w) {
+LibraryParameters read_parameters(const json& j, const Where& w, long long version) {
   LibraryParameters p;
   p.generator = w.string(j, "generator");
   p.gradation_source = w.string(j, "gradation_source");
@@ -130,7 +130,15 @@ LibraryParameters read_parameters(const json& j, const Where& w) {
   p.porosity = w.number(j, "porosity");
   p.paper_factor = w.number(j, "paper_factor");
   p.paper_p = w.number(j, "paper_p");
-  p.sieve_directions = static_cast<int>(w.integer(j, "sieve_directions"));
+  if (version == 1) {
+    // A fixed 200 in every version-1 file; it described no search.
+    if (w.integer(j, "sieve_directions") != kVersion1SieveDirections)
+      w.fail("sieve_directions", "expected " + std::to_string(kVersion1SieveDirections) + " in a version 1 library");
+  } else {
+    p.sieve_rel_tol = w.number(j, "sieve_rel_tol");
+    if (!(p.sieve_rel_tol > 0 && p.sieve_rel_tol < 0.5))
+      w.fail("sieve_rel_tol", "expected a relative tolerance in (0, 0.5)");
+  }
   return p;
 }
 
@@ -245,13 +253,13 @@ ParticleLibrary read_document(const json& doc, const std::string& name) {
     top.fail("format", std::string("not a polydem particle library (expected format \"") + kLibraryFormat + "\")");
   ParticleLibrary lib;
   const long long version = top.integer(doc, "version");
-  if (version != kLibraryVersion)
-    top.fail("version", "library version " + std::to_string(version) + " is not supported (this build reads version " +
-                            std::to_string(kLibraryVersion) + ")");
+  if (version < kOldestLibraryVersion || version > kLibraryVersion)
+    top.fail("version", "library version " + std::to_string(version) + " is not supported (this build reads versions " +
+                            std::to_string(kOldestLibraryVersion) + " to " + std::to_string(kLibraryVersion) + ")");
   lib.version = static_cast<int>(version);
   lib.representation = top.choice(doc, "representation", kRepresentationNames, "representation");
   lib.summary = top.string(doc, "summary");
-  lib.parameters = read_parameters(top.at(doc, "parameters"), Where{name + ": parameters"});
+  lib.parameters = read_parameters(top.at(doc, "parameters"), Where{name + ": parameters"}, version);
   const json& classes = top.array(doc, "classes");
   for (std::size_t i = 0; i < classes.size(); ++i) {
     const Where w{name + ": classes[" + std::to_string(i) + "]"};

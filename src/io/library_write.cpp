@@ -19,7 +19,7 @@ ojson mat_rows(const Mat3& m) {
   return rows;
 }
 
-ojson parameters_json(const LibraryParameters& p) {
+ojson parameters_json(const LibraryParameters& p, int version) {
   ojson j;
   j["generator"] = p.generator;
   j["gradation_source"] = p.gradation_source;
@@ -50,7 +50,8 @@ ojson parameters_json(const LibraryParameters& p) {
   j["porosity"] = p.porosity;
   j["paper_factor"] = p.paper_factor;
   j["paper_p"] = p.paper_p;
-  j["sieve_directions"] = p.sieve_directions;
+  if (version == 1) j["sieve_directions"] = kVersion1SieveDirections;
+  else j["sieve_rel_tol"] = p.sieve_rel_tol;
   return j;
 }
 
@@ -142,7 +143,7 @@ void write_library(const ParticleLibrary& lib, std::ostream& out, LibraryEncodin
   doc["representation"] = to_string(lib.representation);
   doc["units"] = units_json();
   doc["summary"] = lib.summary;
-  doc["parameters"] = parameters_json(lib.parameters);
+  doc["parameters"] = parameters_json(lib.parameters, lib.version);
   doc["classes"] = classes_json(lib);
   ojson particles = ojson::array();
   for (const LibraryParticle& q : lib.particles) particles.push_back(particle_json(q, lib.representation));
@@ -158,7 +159,7 @@ void write_library(const ParticleLibrary& lib, std::ostream& out) {
   field("representation", to_string(lib.representation));
   field("units", units_json());
   field("summary", lib.summary);
-  field("parameters", parameters_json(lib.parameters));
+  field("parameters", parameters_json(lib.parameters, lib.version));
   field("classes", classes_json(lib));
   out << "\"particles\": [";
   for (std::size_t i = 0; i < lib.particles.size(); ++i)

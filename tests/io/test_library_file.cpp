@@ -5,11 +5,13 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "fixtures.hpp"
+#include "polydem/geometry/descriptors.hpp"
 #include "polydem/io/library.hpp"
 
 using namespace polydem;
@@ -64,7 +66,7 @@ void expect_identical(const ParticleLibrary& a, const ParticleLibrary& b) {
   EXPECT_SAME(p.porosity, q.porosity);
   EXPECT_SAME(p.paper_factor, q.paper_factor);
   EXPECT_SAME(p.paper_p, q.paper_p);
-  EXPECT_EQ(p.sieve_directions, q.sieve_directions);
+  EXPECT_SAME(p.sieve_rel_tol, q.sieve_rel_tol);
   ASSERT_EQ(a.classes.size(), b.classes.size());
   for (std::size_t c = 0; c < a.classes.size(); ++c) {
     EXPECT_SAME(a.classes[c].upper, b.classes[c].upper);
@@ -196,9 +198,9 @@ TEST(LibraryFile, RejectsCorruptFiles) {
   EXPECT_HAS(e, "not valid JSON");
 
   json j = doc;
-  j["version"] = 2;
+  j["version"] = 3;
   e = dump_error(j);
-  EXPECT_HAS(e, "version 2 is not supported");
+  EXPECT_HAS(e, "version 3 is not supported (this build reads versions 1 to 2)");
 
   j = doc;
   j["format"] = "something-else";
@@ -298,8 +300,58 @@ TEST(LibraryFile, EarlierFileReadsBackByteForByte) {
   EXPECT_EQ(p.correction, Correction::none);
   EXPECT_EQ(p.within_class, WithinClass::mass_log);
   EXPECT_EQ(p.seed, 3u);
+  // Version 1 recorded a fixed sieve_directions = 200 and no tolerance.
+  EXPECT_EQ(lib.version, 1);
+  EXPECT_EQ(p.sieve_rel_tol, 0.0);
   ASSERT_FALSE(lib.particles.empty());
   EXPECT_EQ(text_of(lib), before);
+}
+
+// Version 2 records the sieve search's certified tolerance instead of the
+// meaningless sieve_directions; the generator's libraries are version 2.
+TEST(LibraryFile, Version2RecordsTheSieveTolerance) {
+  const ParticleLibrary& lib = test::cached_library(Representation::polyhedron).library;
+  EXPECT_EQ(lib.version, 2);
+  EXPECT_EQ(lib.parameters.sieve_rel_tol, kSieveRelTol);
+  const std::string text = text_of(lib);
+  EXPECT_EQ(text.find("sieve_directions"), std::string::npos);
+  const json doc = json::parse(text);
+  EXPECT_EQ(doc["parameters"]["sieve_rel_tol"].get<double>(), 1e-4);
+  // (That the stored sizes meet it is the gradation re-sieve's test.) The key
+  // is checked: missing or out of range is refused.
+  const auto error_with = [&](const std::function<void(json&)>& change) {
+    json j = doc;
+    change(j);
+    try {
+      std::istringstream in(j.dump());
+      (void)read_library(in, "v.polylib");
+    } catch (const LibraryError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_HAS(error_with([](json& j) { j["parameters"].erase("sieve_rel_tol"); }),
+             "v.polylib: parameters: sieve_rel_tol");
+  EXPECT_HAS(error_with([](json& j) { j["parameters"]["sieve_rel_tol"] = 0.0; }),
+             "sieve_rel_tol: expected a relative tolerance in (0, 0.5)");
+  EXPECT_HAS(error_with([](json& j) { j["parameters"]["sieve_rel_tol"] = 0.7; }), "expected a relative tolerance");
+  // A version-1 document: sieve_directions is required and must be the 200
+  // every version-1 writer stored.
+  EXPECT_HAS(error_with([](json& j) {
+               j["version"] = 1;
+               j["parameters"].erase("sieve_rel_tol");
+             }),
+             "parameters: sieve_directions");
+  EXPECT_HAS(error_with([](json& j) {
+               j["version"] = 1;
+               j["parameters"]["sieve_directions"] = 100;
+             }),
+             "sieve_directions: expected 200 in a version 1 library");
+  EXPECT_EQ(error_with([](json& j) {
+              j["version"] = 1;
+              j["parameters"]["sieve_directions"] = 200;
+            }),
+            "");
 }
 
 // Every enum in the file is one of its table's names; anything else is refused
@@ -451,9 +503,9 @@ TEST(CborFile, RejectsCorruptAndTruncatedFiles) {
   EXPECT_HAS(cbor_error(std::string(with_nan.begin(), with_nan.end())),
              "corrupt.polylib.cbor: particle 2: vertices[3][1]: expected a finite number");
   doc = json::from_cbor(good);
-  doc["version"] = 2;
+  doc["version"] = 3;
   const std::vector<std::uint8_t> v2 = json::to_cbor(doc);
-  EXPECT_HAS(cbor_error(std::string(v2.begin(), v2.end())), "version 2 is not supported");
+  EXPECT_HAS(cbor_error(std::string(v2.begin(), v2.end())), "version 3 is not supported");
 
   // Flipped bytes: either read (a changed number may still be valid) or
   // refused as a LibraryError naming the file; nothing else escapes.

@@ -41,7 +41,6 @@ struct GenerateSettings {
   Representation representation = Representation::polyhedron;
   int clump_spheres = 8;
   double paper_factor = 0.8;    ///< Eq. 13
-  int sieve_directions = 200;   ///< passed to sieve_size
   /// Drawn sizes stay this relative margin inside the class bounds, so that a
   /// re-measured sieve size (accuracy ~1e-4) falls in the same class.
   double class_margin = 1e-3;

@@ -20,8 +20,16 @@
 
 namespace polydem {
 
-/// Schema version of ParticleLibrary (the file format carries it).
-inline constexpr int kLibraryVersion = 1;
+/// Schema version of ParticleLibrary (the file format carries it). Version 2
+/// records the sieve search's certified tolerance (sieve_rel_tol); version 1
+/// stored `sieve_directions` = 200, the sample count of an earlier local
+/// search, which says nothing about the certified one.
+/// Readers accept kOldestLibraryVersion .. kLibraryVersion; a library is
+/// written in its own version.
+inline constexpr int kLibraryVersion = 2;
+inline constexpr int kOldestLibraryVersion = 1;
+/// What every version-1 file holds in `sieve_directions` (written back as is).
+inline constexpr int kVersion1SieveDirections = 200;
 
 enum class Representation {
   polyhedron,  ///< cut-sphere polyhedra
@@ -100,7 +108,10 @@ struct LibraryParameters {
   double porosity = -1;            ///< -1 if the target was a mass
   double paper_factor = 0;         ///< Eq. 13 factor
   double paper_p = 0;              ///< the paper's removed fraction P
-  int sieve_directions = 0;        ///< passage directions sampled by sieve_size
+  /// Relative tolerance of the certified sieve-size search that measured the
+  /// sieve sizes (geometry's kSieveRelTol): each is within it of the global
+  /// minimum. 0 for a version-1 library (not recorded).
+  double sieve_rel_tol = 0;
 };
 
 struct ParticleLibrary {
