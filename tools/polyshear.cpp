@@ -2,14 +2,17 @@
 //   polyshear SCENE.toml -o OUTDIR [--library LIB] [--stress KPA]... [--force] [--quiet]
 //   polyshear merge RUNDIR... -o OUTDIR [--force]
 //   polyshear compare SCENE.toml --polyhedron LIB --sphere LIB [--clump LIB] -o OUTDIR
+//   polyshear study STUDY.toml -o OUTDIR [--jobs N] [--knob NAME]...
 // The pipeline lives in scenes/shear_run.hpp; this tool parses the command
 // line and prints what the run did.
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 
 #include "cli_common.hpp"
 #include "polydem/scenes/shear_run.hpp"
 #include "polydem/scenes/shear_test_spec.hpp"
+#include "polydem/scenes/trade_study.hpp"
 
 using namespace polydem;
 
@@ -48,6 +51,9 @@ int main(int argc, char** argv) {
   std::string library_override;
   app.add_option("--library", library_override, "particle library to use instead of the scene's library.path");
   app.add_option("--stress", opt.stresses, "run only this normal stress [kPa] (repeatable; one of the scene's)");
+  std::vector<std::string> overrides;
+  app.add_option("--set", overrides, "override a scene key, SECTION.KEY=VALUE in TOML syntax (repeatable), e.g. "
+                                     "--set time.safety=0.2 --set contact.law='\"volume\"'");
   app.add_flag("--force", opt.force, "replace the results (or checkpoints) of an earlier run in the directory");
   std::string resume_dir;
   app.add_option("--resume", resume_dir, "continue the interrupted run in this directory (scene, library and "
@@ -76,7 +82,30 @@ int main(int argc, char** argv) {
   compare->add_flag("--force", cmp_force, "replace an earlier comparison");
   compare->fallthrough();
 
+  CLI::App* study = app.add_subcommand(
+      "study", "the speed/accuracy trade study: a reduced scene over each knob, several seeds (docs/tradeoff.md)");
+  std::string study_file;
+  TradeStudyOptions study_opt;
+  study->add_option("study", study_file, "study file (TOML), e.g. samples/study/tradeoff.toml")->required();
+  study->add_option("-o,--output", study_opt.out_dir, "study directory (finished runs in it are reused)")
+      ->capture_default_str();
+  study->add_option("--jobs", study_opt.jobs, "runs side by side")->capture_default_str();
+  study->add_option("--knob", study_opt.only, "run only this knob (repeatable)");
+  study->fallthrough();
+
   return cli::run_tool("polyshear", app, argc, argv, [&] {
+    if (study->parsed()) {
+      const TradeStudySpec spec = read_trade_study(study_file);
+      study_opt.bin_dir = std::filesystem::canonical("/proc/self/exe").parent_path().string();
+      study_opt.progress = !quiet;
+      const TradeStudyResult r = run_trade_study(spec, study_opt);
+      std::size_t failed = 0;
+      for (const StudyRun& run : r.runs) failed += !run.ok;
+      if (!quiet)
+        std::printf("polyshear study: %zu runs (%zu failed) in %.0f s\n  table: %s\n  figures: %s\n", r.runs.size(),
+                    failed, r.wall_s, r.table_path.c_str(), r.csv_path.c_str());
+      return failed ? cli::kExitFailure : 0;
+    }
     if (compare->parsed()) {
       const ShearTestSpec spec = read_shear_test_spec(cmp_scene);
       std::vector<std::pair<Representation, std::string>> libs;
@@ -108,12 +137,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!resume_dir.empty()) {
-      scene_path = resume_scene(resume_dir, &library_override, &opt.stresses);
+      scene_path = resume_scene(resume_dir, &library_override, &opt.stresses, &overrides);
       opt.out_dir = resume_dir;
       opt.resume = true;
     }
     if (scene_path.empty()) throw cli::InputError("a scene file is required (polyshear SCENE.toml -o DIR)");
-    ShearTestSpec spec = read_shear_test_spec(scene_path);
+    ShearTestSpec spec = read_shear_test_spec(scene_path, overrides);
     if (!library_override.empty()) spec.library_path = library_override;
     // Ctrl-C: checkpoint every running stress, then stop.
     std::signal(SIGINT, [](int) { request_shear_stop(); });

@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "polydem/scenes/shear_test_spec.hpp"
 
@@ -108,9 +110,31 @@ class Reader {
   std::string file_;
 };
 
+/// Puts each "section.key=value" into root, replacing what the file says; the
+/// value is TOML (a number, "string", true/false or [array]).
+void apply_overrides(toml::table& root, const std::vector<std::string>& overrides) {
+  for (const std::string& o : overrides) {
+    const std::size_t eq = o.find('='), dot = o.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 >= eq || eq + 1 >= o.size())
+      throw std::invalid_argument("--set " + o + ": expected SECTION.KEY=VALUE, e.g. time.safety=0.2");
+    const std::string section = o.substr(0, dot), key = o.substr(dot + 1, eq - dot - 1), value = o.substr(eq + 1);
+    toml::table parsed;
+    try {
+      parsed = toml::parse("v = " + value);
+    } catch (const toml::parse_error& e) {
+      throw std::invalid_argument("--set " + o + ": the value is not TOML (a number, \"string\", true/false or "
+                                  "[array]): " + std::string(e.description()));
+    }
+    toml::node* t = root.get(section);
+    if (!t) t = &root.insert_or_assign(section, toml::table{}).first->second;
+    if (!t->is_table()) throw std::invalid_argument("--set " + o + ": '" + section + "' is not a table");
+    t->as_table()->insert_or_assign(key, std::move(*parsed.get("v")));
+  }
+}
+
 }  // namespace
 
-ShearTestSpec read_shear_test_spec(const std::string& path) {
+ShearTestSpec read_shear_test_spec(const std::string& path, const std::vector<std::string>& overrides) {
   if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument(path + ": cannot open the scene file");
   toml::table root;
   try {
@@ -120,11 +144,13 @@ ShearTestSpec read_shear_test_spec(const std::string& path) {
     os << path << ":" << e.source().begin.line << ": " << e.description();
     throw std::invalid_argument(os.str());
   }
+  apply_overrides(root, overrides);
   const Reader r(path);
   r.check_keys(root, "", {"library", "box", "material", "contact", "test", "packing", "growth", "loading", "shear",
                           "time", "output"});
   ShearTestSpec s;
   s.source = path;
+  s.overrides = overrides;
   const double inf = INFINITY;
 
   const toml::table* lib = r.table(root, "library", true);
@@ -222,10 +248,16 @@ ShearTestSpec read_shear_test_spec(const std::string& path) {
     s.threads = r.integer(*t, "time.", "threads", s.threads, 1, 256);
   }
   if (const toml::table* o = r.table(root, "output", false)) {
-    r.check_keys(*o, "output.", {"every", "vtk_every", "checkpoint_seconds"});
+    r.check_keys(*o, "output.", {"every", "vtk", "vtk_every", "checkpoint_seconds"});
+    if (const toml::node* n = o->get("vtk")) {
+      const auto v = n->value<bool>();
+      if (!v || !n->is_boolean()) r.fail("output.vtk", "expected true or false");
+      s.write_vtk = *v;
+    }
     s.checkpoint_seconds = r.number(*o, "output.", "checkpoint_seconds", s.checkpoint_seconds, 0, 1e9, true);
     s.output_every = r.integer(*o, "output.", "every", s.output_every, 1, 1000000000);
     s.vtk_every = r.integer(*o, "output.", "vtk_every", s.vtk_every, 0, 1000000000);
+    if (!s.write_vtk && s.vtk_every > 0) r.fail("output.vtk_every", "VTK frames asked for with output.vtk = false");
   }
   return s;
 }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -244,6 +245,7 @@ nlohmann::json summary_json(const ShearTestSpec* spec, const ShearRunResult& r) 
   j["generator"] = "polyshear 0.2.0";
   if (spec) {
     j["scene"] = spec->source;
+    if (!spec->overrides.empty()) j["overrides"] = spec->overrides;
     j["library"] = spec->library_path;
     j["contact_law"] = to_string(spec->law);
     j["material"] = {{"density", spec->material.density}, {"kn", spec->material.kn},
@@ -308,7 +310,8 @@ void prepare_out_dir(const std::string& dir, bool force, bool resume = false) {
 
 }  // namespace
 
-std::string resume_scene(const std::string& run_dir, std::string* library, std::vector<double>* stresses) {
+std::string resume_scene(const std::string& run_dir, std::string* library, std::vector<double>* stresses,
+                         std::vector<std::string>* overrides) {
   const fs::path p = fs::path(run_dir) / "checkpoints" / "run.json";
   std::ifstream in(p);
   if (!in) throw std::invalid_argument(run_dir + ": no checkpoints to resume from (" + p.string() + ")");
@@ -317,6 +320,7 @@ std::string resume_scene(const std::string& run_dir, std::string* library, std::
     in >> j;
     if (library) *library = j.at("library").get<std::string>();
     if (stresses) *stresses = j.at("stresses").get<std::vector<double>>();
+    if (overrides) *overrides = j.value("overrides", std::vector<std::string>{});
     return j.at("scene").get<std::string>();
   } catch (const std::exception& e) {
     throw std::invalid_argument(p.string() + ": unreadable (" + e.what() + ")");
@@ -345,7 +349,8 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
   nlohmann::json identity = {{"scene", fs::absolute(spec.source).lexically_normal().string()},
                              {"library", fs::absolute(spec.library_path).lexically_normal().string()},
                              {"stresses", stresses},
-                             {"threads", spec.threads}};
+                             {"threads", spec.threads},
+                             {"overrides", spec.overrides}};
   if (opt.resume) {
     std::ifstream in(identity_path);
     nlohmann::json saved;
@@ -354,7 +359,8 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     } catch (const std::exception& e) {
       throw std::invalid_argument(identity_path + ": unreadable (" + e.what() + ")");
     }
-    for (const char* key : {"scene", "library", "stresses", "threads"})
+    if (!saved.contains("overrides")) saved["overrides"] = nlohmann::json::array();
+    for (const char* key : {"scene", "library", "stresses", "threads", "overrides"})
       if (saved.value(key, nlohmann::json()) != identity[key])
         throw std::invalid_argument(identity_path + ": the checkpoints belong to a run with " + key + " " +
                                     saved.value(key, nlohmann::json()).dump() + ", not " + identity[key].dump());
@@ -383,7 +389,8 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     os << "box width / d_max = " << spec.box.width / sample.d_max << " (standards ask for at least 10)";
     r.warnings.push_back(os.str());
   }
-  write_world_vtp(sample.world, spec.box, sample.walls.top, 0, (fs::path(opt.out_dir) / "prepared.vtp").string());
+  if (spec.write_vtk)
+    write_world_vtp(sample.world, spec.box, sample.walls.top, 0, (fs::path(opt.out_dir) / "prepared.vtp").string());
 
   // Independent normal stresses run side by side, one engine thread each, when
   // the scene has threads to spare; each result depends only on its stress.
@@ -427,7 +434,8 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
                                       spec.checkpoint_seconds;
         };
         const fs::path vtk = fs::path(opt.out_dir) / "vtk";
-        const auto frame = [&](const StressRun& at, std::int64_t n) {
+        std::function<void(const StressRun&, std::int64_t)> frame;
+        if (spec.write_vtk) frame = [&](const StressRun& at, std::int64_t n) {
           fs::create_directories(vtk);
           const double d = at.result.shear_rate * at.shear_step * sample.dt;
           write_world_vtp(at.world, spec.box, at.walls.top, d, (vtk / frame_name(tag, "", n)).string());
@@ -446,7 +454,7 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
         }
         save_stress_run(run, done);
         fs::remove(running);
-        if (spec.vtk_every > 0) {
+        if (spec.write_vtk && spec.vtk_every > 0) {
           for (const char* kind : {"", "_forces"}) {
             std::vector<std::pair<double, std::string>> frames;
             for (std::int64_t n = 0; n * spec.vtk_every <= run.shear_steps; ++n)

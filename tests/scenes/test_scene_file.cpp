@@ -77,3 +77,38 @@ TEST(SceneFile, UnknownKeysSuggestTheNearestValidOne) {
   EXPECT_NE(error_of(lib + "[test]\nmax_shear_displacement = nan\n").find("test.max_shear_displacement"),
             std::string::npos);
 }
+
+TEST(SceneFile, OverridesReplaceKeysWithTheFilesChecks) {
+  const std::string path = write_scene("override_scene.toml", "[library]\npath = \"x.polylib\"\n[time]\nsafety = 0.1\n");
+  const ShearTestSpec s = read_shear_test_spec(
+      path, {"time.safety=0.25", "contact.law=\"volume\"", "test.normal_stress_kpa=[70]", "output.vtk=false"});
+  EXPECT_DOUBLE_EQ(s.dt_safety, 0.25);           // replaced
+  EXPECT_EQ(s.law, ContactLaw::volume);          // a table the file does not have
+  EXPECT_EQ(s.normal_stress_kpa, (std::vector<double>{70}));
+  EXPECT_FALSE(s.write_vtk);
+  EXPECT_EQ(s.overrides.size(), 4u);             // recorded for the outputs
+  EXPECT_TRUE(read_shear_test_spec(path).write_vtk);
+  const auto error = [&](const std::string& o) {
+    try {
+      read_shear_test_spec(path, {o});
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("time.safety").find("--set time.safety: expected SECTION.KEY=VALUE"), std::string::npos);
+  EXPECT_NE(error("safety=0.2").find("expected SECTION.KEY=VALUE"), std::string::npos);
+  EXPECT_NE(error("time.safety=abc").find("--set time.safety=abc: the value is not TOML"), std::string::npos);
+  EXPECT_NE(error("time.safety=-1").find("time.safety: value -1 out of range"), std::string::npos);
+  EXPECT_NE(error("time.safty=0.2").find("did you mean 'time.safety'?"), std::string::npos);
+  EXPECT_NE(error("library.path.x=1").find("library.path.x"), std::string::npos);
+  EXPECT_NE(error("output.vtk=1").find("output.vtk: expected true or false"), std::string::npos);
+  try {
+    read_shear_test_spec(path, {"output.vtk=false", "output.vtk_every=10"});
+    ADD_FAILURE() << "frames without VTK accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("output.vtk_every: VTK frames asked for with output.vtk = false"),
+              std::string::npos) << e.what();
+  }
+  std::remove(path.c_str());
+}

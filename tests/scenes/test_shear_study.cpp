@@ -122,14 +122,21 @@ TEST(ShearRun, WritesEveryOutputAndRefusesToOverwrite) {
   EXPECT_THROW(run_shear_test(spec, opt), std::invalid_argument);
   EXPECT_EQ(fs::last_write_time(fs::path(opt.out_dir) / "summary.json"), before);
 
-  // Single-stress runs merged give the same tests and fit as the joint run.
+  // Single-stress runs merged give the same tests and fit as the joint run;
+  // run without VTK output, they write no VTK file and the figures do not change.
   ShearRunOptions one = opt;
+  ShearTestSpec no_vtk = spec;
+  no_vtk.write_vtk = false;
+  no_vtk.vtk_every = 0;
   std::vector<std::string> dirs;
   for (double s : {50.0, 100.0}) {
     one.out_dir = temp_dir("one_" + std::to_string(int(s)));
     one.stresses = {s};
     fs::remove_all(one.out_dir);
-    run_shear_test(spec, one);
+    run_shear_test(no_vtk, one);
+    for (const auto& e : fs::recursive_directory_iterator(one.out_dir))
+      EXPECT_TRUE(e.path().extension() != ".vtp" && e.path().extension() != ".pvd") << e.path();
+    EXPECT_TRUE(fs::exists(fs::path(one.out_dir) / "summary.json"));
     dirs.push_back(one.out_dir);
   }
   const std::string merged_dir = temp_dir("merged");

@@ -4,7 +4,7 @@
 //   summary.json          per normal stress and the Mohr-Coulomb fits
 //   stress_<s>kpa.csv     time series of each normal stress
 //   shear_curves.svg, dilation.svg, mohr_coulomb.svg
-//   placed.vtp, prepared.vtp, stress_<s>kpa_final.vtp   for ParaView
+//   prepared.vtp, vtk/ frames and their .pvd   for ParaView (unless output.vtk = false)
 // Tools call this and print; they hold no pipeline logic of their own.
 #include <cstdint>
 #include <stdexcept>
@@ -62,9 +62,11 @@ struct ShearRunResult {
 /// for output failures and blow-ups (naming the stage).
 ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& options);
 
-/// The scene file (returned), library and stresses of the unfinished run in
-/// run_dir, for --resume. Throws std::invalid_argument when there is none.
-std::string resume_scene(const std::string& run_dir, std::string* library, std::vector<double>* stresses);
+/// The scene file (returned), library, stresses and --set overrides of the
+/// unfinished run in run_dir, for --resume. Throws std::invalid_argument when
+/// there is none.
+std::string resume_scene(const std::string& run_dir, std::string* library, std::vector<double>* stresses,
+                         std::vector<std::string>* overrides = nullptr);
 
 /// The paper's central comparison: the same scene run on libraries of the
 /// same gradation and seed as spheres, clumps and polyhedra (any subset, at

@@ -34,6 +34,7 @@ struct StageDamping {
 
 struct ShearTestSpec {
   std::string source;        ///< the scene file, for messages
+  std::vector<std::string> overrides;  ///< the "section.key=value" overrides applied to it (recorded in outputs)
   std::string library_path;  ///< particle library, resolved against the scene file's folder
   ShearBox box;
   ContactMaterial material;
@@ -74,6 +75,7 @@ struct ShearTestSpec {
   int threads = 2;
   int output_every = 500;  ///< steps between CSV rows during shear
   int vtk_every = 0;       ///< steps between VTK frames (0: none)
+  bool write_vtk = true;   ///< false: no VTK file at all (prepared sample, frames)
   double checkpoint_seconds = 600;  ///< wall time between checkpoints of a running stress
   std::uint64_t seed = 1;
 };
@@ -81,6 +83,8 @@ struct ShearTestSpec {
 /// Reads a TOML scene file. Throws std::invalid_argument naming the file, the
 /// key and the expected value on any error (missing file, unknown key with
 /// the nearest valid key suggested, wrong type, out-of-range value).
-ShearTestSpec read_shear_test_spec(const std::string& path);
+/// `overrides` ("section.key=value", value in TOML syntax) replace or add
+/// keys of the file before it is checked, with the same checks.
+ShearTestSpec read_shear_test_spec(const std::string& path, const std::vector<std::string>& overrides = {});
 
 }  // namespace polydem
