@@ -252,7 +252,7 @@ std::vector<std::string> polygen_argv(const TradeStudySpec& spec, const TradeStu
                                       const fs::path& library) {
   std::vector<std::string> a = {(fs::path(opt.bin_dir) / "polygen").string(), "generate", "--gradation",
                                 spec.gradation, "-o", library.string(), "--seed", std::to_string(job.run.seed),
-                                "--no-vtk", "-q", "--threads", "1"};
+                                "--no-vtk", "-q", "--threads", "1", "--force"};  // replaces an earlier try's report
   for (const auto& [k, v] : job.options.polygen) {
     a.push_back("--" + k);
     a.push_back(v);
