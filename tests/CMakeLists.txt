@@ -54,6 +54,11 @@ add_test(NAME full_disk_keeps_results
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/full_disk.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(full_disk_keeps_results PROPERTIES LABELS tools TIMEOUT 300)
 
+# polyshear study: settings, shared reference, angles from each run, reuse.
+add_test(NAME trade_study_runs_and_reuses
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/trade_study.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(trade_study_runs_and_reuses PROPERTIES LABELS tools TIMEOUT 600)
+
 # The paper's finding: spheres shear weaker than polyhedra of the same gradation.
 add_test(NAME paper_finding_spheres_weaker
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/paper_finding.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})

@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cerrno>
 #include <cmath>
@@ -43,8 +44,9 @@ std::string value_text(const toml::node& n, bool quote_strings) {
   std::ostringstream os;
   if (n.is_integer()) os << *n.value<std::int64_t>();
   else if (n.is_floating_point()) {
-    os.precision(17);
-    os << *n.value<double>();
+    char buf[32];  // shortest text that reads back as the same double
+    const auto end = std::to_chars(buf, buf + sizeof buf, *n.value<double>()).ptr;
+    os << std::string(buf, end);
   } else if (n.is_boolean()) os << (*n.value<bool>() ? "true" : "false");
   else if (const toml::array* a = n.as_array()) {
     os << "[";
