@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -104,9 +105,26 @@ void write_force_network(const World& w, const std::string& path) {
   write_force_network_vtp(lines, path);
 }
 
-void write_csv(const StressResult& r, const std::string& path) {
-  AtomicFile f(path);
-  auto& o = f.stream();
+/// The result files of a run, written in full before any replaces an earlier
+/// one: a write that fails (a full disk) leaves the earlier results whole.
+class ResultFiles {
+ public:
+  std::ostream& add(const std::string& path) {
+    files_.push_back(std::make_unique<AtomicFile>(path));
+    return files_.back()->stream();
+  }
+  void commit() {
+    for (auto& f : files_) f->close();
+    for (auto& f : files_) f->commit();
+    files_.clear();
+  }
+
+ private:
+  std::vector<std::unique_ptr<AtomicFile>> files_;
+};
+
+void write_csv(const StressResult& r, const std::string& path, ResultFiles& files) {
+  auto& o = files.add(path);
   o.precision(10);
   o << "time_s,shear_displacement_m,shear_stress_kpa,plate_stress_kpa,plane_normal_stress_kpa,"
        "wall_vertical_force_n,vertical_displacement_m,box_shear_stress_now_kpa,plane_shear_stress_now_kpa,"
@@ -121,7 +139,6 @@ void write_csv(const StressResult& r, const std::string& path) {
       << e.friction_dissipated << ',' << e.viscous_dissipated + e.local_damping_dissipated << ',' << e.work_walls
       << ',' << e.balance << '\n';
   }
-  f.commit();
 }
 
 nlohmann::json test_json(const StressResult& r) {
@@ -192,7 +209,7 @@ void fit(ShearRunResult& r) {
   r.mohr_coulomb_force_balance = fit_mohr_coulomb(sp, t);
 }
 
-void write_plots(const ShearRunResult& r, const std::string& dir) {
+void write_plots(const ShearRunResult& r, const std::string& dir, ResultFiles& files) {
   Plot curves{"Shear stress vs shear displacement", "shear displacement [mm]", "shear stress [kPa]", {}};
   Plot dil{"Vertical vs shear displacement (+: dilation)", "shear displacement [mm]", "vertical displacement [mm]",
            {}};
@@ -209,8 +226,8 @@ void write_plots(const ShearRunResult& r, const std::string& dir) {
   }
   dil.y_from_zero = true;
   if (!curves.series.empty() && !curves.series.front().x.empty()) {
-    write_plot_svg(curves, (fs::path(dir) / "shear_curves.svg").string());
-    write_plot_svg(dil, (fs::path(dir) / "dilation.svg").string());
+    files.add((fs::path(dir) / "shear_curves.svg").string()) << plot_svg(curves);
+    files.add((fs::path(dir) / "dilation.svg").string()) << plot_svg(dil);
   }
   if (!r.has_fit) return;
   Plot mc{"Mohr-Coulomb strength (peak)", "normal stress [kPa]", "shear stress [kPa]", {}};
@@ -235,7 +252,7 @@ void write_plots(const ShearRunResult& r, const std::string& dir) {
     return l;
   };
   mc.series = {pts, line(r.mohr_coulomb, "fit", false), ptb, line(r.mohr_coulomb_force_balance, "fit", true)};
-  write_plot_svg(mc, (fs::path(dir) / "mohr_coulomb.svg").string());
+  files.add((fs::path(dir) / "mohr_coulomb.svg").string()) << plot_svg(mc);
 }
 
 nlohmann::json summary_json(const ShearTestSpec* spec, const ShearRunResult& r) {
@@ -283,11 +300,9 @@ nlohmann::json summary_json(const ShearTestSpec* spec, const ShearRunResult& r) 
   return j;
 }
 
-void write_summary(const ShearTestSpec* spec, ShearRunResult& r, const std::string& dir) {
+void write_summary(const ShearTestSpec* spec, ShearRunResult& r, const std::string& dir, ResultFiles& files) {
   r.summary_path = (fs::path(dir) / "summary.json").string();
-  AtomicFile f(r.summary_path);
-  f.stream() << summary_json(spec, r).dump(2) << "\n";
-  f.commit();
+  files.add(r.summary_path) << summary_json(spec, r).dump(2) << "\n";
 }
 
 void prepare_out_dir(const std::string& dir, bool force, bool resume = false) {
@@ -480,6 +495,7 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     }
   bar.finish("sheared");
 
+  ResultFiles files;
   for (const StressResult& t : r.tests) {
     if (!t.failure.empty()) {
       std::ostringstream os;
@@ -505,14 +521,15 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
          << t.loading_steps << " steps (raise loading.max_steps)";
       r.warnings.push_back(os.str());
     }
-    write_csv(t, (fs::path(opt.out_dir) / (stress_tag(t.normal_stress_kpa) + ".csv")).string());
+    write_csv(t, (fs::path(opt.out_dir) / (stress_tag(t.normal_stress_kpa) + ".csv")).string(), files);
   }
   fit(r);
-  write_plots(r, opt.out_dir);
+  write_plots(r, opt.out_dir, files);
   sample.world = World();
   r.sample_info = std::move(sample);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_summary(&spec, r, opt.out_dir);
+  write_summary(&spec, r, opt.out_dir, files);
+  files.commit();
   fs::remove_all(ckpt);  // the study is complete: its summary replaces them
   return r;
 }
@@ -542,15 +559,15 @@ ShearRunResult merge_shear_runs(const std::vector<std::string>& dirs, const std:
             [](const StressResult& a, const StressResult& b) { return a.normal_stress_kpa < b.normal_stress_kpa; });
   prepare_out_dir(out_dir, force);
   fit(r);
-  write_plots(r, out_dir);
+  ResultFiles files;
+  write_plots(r, out_dir, files);
   nlohmann::json j = summary_json(nullptr, r);
   for (const char* k : {"scene", "library", "contact_law", "material", "box", "sample"})
     if (first.contains(k)) j[k] = first[k];
   j["merged_from"] = dirs;
   r.summary_path = (fs::path(out_dir) / "summary.json").string();
-  AtomicFile f(r.summary_path);
-  f.stream() << j.dump(2) << "\n";
-  f.commit();
+  files.add(r.summary_path) << j.dump(2) << "\n";
+  files.commit();
   return r;
 }
 
