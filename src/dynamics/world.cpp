@@ -39,6 +39,7 @@ void check_settings(const WorldSettings& s) {
     bad("volume_reference_depth", l.volume_reference_depth, ">= 0 (0: automatic)");
   if (!(s.dt >= 0) || !std::isfinite(s.dt)) bad("dt", s.dt, ">= 0 (0: automatic)");
   if (!(s.safety > 0 && s.safety <= 1)) bad("safety", s.safety, "in (0, 1]");
+  if (!(s.limits.max_dt_fraction > 0)) bad("limits.max_dt_fraction", s.limits.max_dt_fraction, "> 0 (infinity: no check)");
   if (!(s.skin >= 0)) bad("skin", s.skin, ">= 0 (0: automatic)");
   if (s.threads < 1) bad("threads", s.threads, ">= 1");
   if (!s.gravity.allFinite()) bad("gravity", s.gravity.norm(), "finite");
@@ -349,6 +350,7 @@ TimeStepEstimate World::Impl::estimate() const {
   } else {
     const bool rot = e.rotation < e.translation;
     e.critical = std::min(e.translation, e.rotation) * e.damping_factor;
+    e.limiting_body = rot ? br : bt;
     os << (rot ? "rotation of body " : "translation of body ") << (rot ? br : bt) << " (2 sqrt("
        << (rot ? "I_min / (k r^2)" : "m / k") << "), k = " << kmax << " N/m)";
     if (zeta > 0) os << ", viscous damping ratio " << zeta << " (factor " << e.damping_factor << ")";

@@ -335,6 +335,22 @@ void World::step(std::int64_t n) {
   const double h = w.dt();
   if (!(h > 0) || !std::isfinite(h))
     throw std::invalid_argument("World::step: no time step (no free bodies and dt = 0): set settings.dt");
+  if (w.settings.dt > 0) {
+    // A fixed step is checked against the critical one of the current bodies
+    // (an automatic step is safety x critical, safety <= 1).
+    const TimeStepEstimate e = w.estimate();
+    const double limit = w.settings.limits.max_dt_fraction * e.critical;
+    if (std::isfinite(e.critical) && h > limit) {
+      std::ostringstream os;
+      os.precision(4);
+      os << "time step too large at step " << w.steps << ": dt = " << h << " s is " << h / e.critical
+         << " x the critical step " << e.critical << " s (" << e.limiting
+         << "); the explicit integrator is unstable above it: lower settings.dt, use dt = 0 (automatic), or raise "
+            "limits.max_dt_fraction (now "
+         << w.settings.limits.max_dt_fraction << ")";
+      throw BlowUpError(os.str(), e.limiting_body, w.steps);
+    }
+  }
   w.zeta = damping_ratio_from_restitution(w.settings.laws.restitution);
   auto body = [&] {
     for (std::int64_t k = 0; k < n; ++k) {

@@ -7,6 +7,7 @@
 // inertia, dt_r = 2 sqrt(I_min / (k r^2)). Viscous damping of ratio zeta
 // lowers the central-difference limit to (2 / omega)(sqrt(1 + zeta^2) - zeta).
 // The estimate is the minimum over bodies, times `safety`.
+#include <cstdint>
 #include <string>
 
 namespace polydem {
@@ -20,6 +21,7 @@ struct TimeStepEstimate {
   double used = 0;         ///< the step the World uses [s]
   bool overridden = false; ///< true when the user fixed dt
   std::string limiting;    ///< which limit and body decided, in words
+  std::uint32_t limiting_body = 0;  ///< the body that decided (0 when there are no free bodies)
 };
 
 /// Damping ratio of the linear spring-dashpot with restitution e in (0, 1].

@@ -33,6 +33,11 @@ namespace polydem {
 struct BlowUpLimits {
   double max_speed = 1e3;             ///< [m/s], translational, and |omega| r for rotation
   double max_overlap_fraction = 0.5;  ///< contact depth / bounding radius of the smaller body
+  /// A fixed step (settings.dt > 0) above this fraction of the critical
+  /// estimate (time_step().critical) is refused: step() throws BlowUpError
+  /// naming dt, the critical step and the limiting body before stepping.
+  /// The estimate is conservative; raise this (or set infinity) to run above it.
+  double max_dt_fraction = 1.0;
 };
 
 struct WorldSettings {

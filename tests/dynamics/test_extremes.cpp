@@ -1,0 +1,437 @@
+// The engine at the extremes (docs/stability.md): time steps near the
+// critical one, stiffness 1e4 to 1e9 N/m, sizes 1:100 in one scene, deep
+// initial overlaps, face-face contacts held for 1e6 steps, quaternion drift
+// over 1e6 steps, a scene 1e3 m from the origin. Each against a closed form or
+// a conservation law, each failure mode reported by an exception naming it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "dyn_fixtures.hpp"
+
+using namespace polydem;
+
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kEps = 2.220446049250313e-16;
+const Vec3 kG(0, 0, -9.81);
+
+double norm4(const Quat4& q) { return std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]); }
+
+bool finite_state(const World& w) {
+  for (std::uint32_t b = 0; b < w.body_count(); ++b)
+    if (!w.position(b).allFinite() || !w.velocity(b).allFinite() || !w.angular_velocity(b).allFinite()) return false;
+  return true;
+}
+
+double max_depth(const World& w) {
+  std::vector<ContactRecord> rec;
+  w.contacts(rec);
+  double d = 0;
+  for (const auto& c : rec) d = std::max(d, c.depth);
+  return d;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Time step at 0.5, 0.9 and 1.5 of the critical estimate.
+//
+// A sphere resting on a wall (frictionless, undamped) oscillates vertically
+// about its static overlap m g / kn; the contact force is kn d exactly, so
+// velocity Verlet conserves the discrete invariant
+//     H = m v^2 + kn u^2 (1 - (omega dt / 2)^2),   u = z - z_eq, omega^2 = kn / m,
+// to round-off for omega dt < 2, and the true energy m v^2 + kn u^2 stays
+// within the factor 1 / (1 - (omega dt / 2)^2) of it. The sphere's moment of
+// inertia is set to 2 m r^2 so that the translation limit 2 sqrt(m / kn) is
+// the critical step (for a solid sphere the rotation estimate is 0.63 x it):
+// at 1.5 x critical omega dt = 3 and the oscillation grows ~7x per step.
+namespace {
+
+struct Resting {
+  World w;
+  std::uint32_t b = 0;
+  double m = 0, kn = 0, z_eq = 0;
+};
+
+Resting resting_sphere(double dt_fraction, double max_dt_fraction = 1.0) {
+  const double r = 0.005, kn = 1e5;
+  const double m = World::sphere_mass(r, 2650).mass;
+  WorldSettings s;
+  s.laws.material.kn = kn;
+  s.laws.material.friction = 0;
+  s.gravity = kG;
+  s.dt = dt_fraction * 2 * std::sqrt(m / kn);
+  s.limits.max_dt_fraction = max_dt_fraction;
+  Resting out{World(s), 0, m, kn, 0};
+  const double d0 = m * 9.81 / kn;
+  out.z_eq = r - d0;
+  out.b = out.w.add_sphere(r, {m, Vec3::Constant(2 * m * r * r)}, Vec3(0, 0, out.z_eq + 0.5 * d0));
+  out.w.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
+  return out;
+}
+
+}  // namespace
+
+TEST(Extremes, TimeStepBelowCriticalConservesTheDiscreteInvariant) {
+  for (double f : {0.5, 0.9}) {
+    Resting r = resting_sphere(f);
+    const TimeStepEstimate e = r.w.time_step();
+    ASSERT_NEAR(e.critical, 2 * std::sqrt(r.m / r.kn), 1e-12 * e.critical) << e.limiting;
+    const double wh = std::sqrt(r.kn / r.m) * e.used;
+    const double c = 1 - 0.25 * wh * wh;
+    auto invariant = [&] {
+      const double u = r.w.position(r.b).z() - r.z_eq, v = r.w.velocity(r.b).z();
+      return r.m * v * v + r.kn * u * u * c;
+    };
+    auto energy = [&] {
+      const double u = r.w.position(r.b).z() - r.z_eq, v = r.w.velocity(r.b).z();
+      return r.m * v * v + r.kn * u * u;
+    };
+    r.w.step(1);  // velocity defined at a full step from here on
+    const double h0 = invariant();
+    double worst = 0, e_max = 0, e_min = INFINITY;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+      r.w.step(1);
+      worst = std::max(worst, std::abs(invariant() - h0) / h0);
+      e_max = std::max(e_max, energy());
+      e_min = std::min(e_min, energy());
+    }
+    // round-off: z (0.005 m) is rounded each step by ulp / 2 = 4e-19 m, an
+    // error relative to the amplitude A = d0 / 2 of 2 ulp(z) / A in H
+    // (divided by c, which weighs u), a random walk over n steps; bound 10 x
+    const double ulp = std::nextafter(0.005, 1.0) - 0.005;
+    const double bound = 10 * std::sqrt(double(n)) * 2 * ulp / (0.5 * r.m * 9.81 / r.kn) / c;
+    std::printf("dt = %.1f x critical: invariant error %.2e (bound %.1e), energy max / min %.4f (closed form <= %.4f)\n",
+                f, worst, bound, e_max / e_min, 1 / c);
+    EXPECT_LT(worst, bound) << "dt = " << f << " x critical";
+    EXPECT_LE(e_max / e_min, (1 / c) * (1 + 1e-9)) << "dt = " << f << " x critical";
+    EXPECT_TRUE(finite_state(r.w));
+  }
+}
+
+TEST(Extremes, TimeStepAboveCriticalIsRefusedOrDetected) {
+  // Refused before the first step, naming dt, the critical step and the body.
+  {
+    Resting r = resting_sphere(1.5);
+    try {
+      r.w.step(1);
+      FAIL() << "dt = 1.5 x critical must be refused";
+    } catch (const BlowUpError& e) {
+      const std::string what = e.what();
+      std::printf("refused: %s\n", what.c_str());
+      EXPECT_EQ(e.step, 0);
+      EXPECT_EQ(e.body, r.b);
+      EXPECT_NE(what.find("time step too large"), std::string::npos) << what;
+      EXPECT_NE(what.find("1.5 x the critical step"), std::string::npos) << what;
+      EXPECT_NE(what.find("translation of body 0"), std::string::npos) << what;
+      EXPECT_EQ(r.w.step_count(), 0);
+    }
+  }
+  // The same with the check raised: the instability is real (each contact,
+  // one or two steps long, returns the sphere faster than it came) and the
+  // blow-up detector stops the run before any NaN (measured: step 39928,
+  // overlap 0.55 r, after 14 s of ever higher bounces).
+  {
+    Resting r = resting_sphere(1.5, INFINITY);
+    try {
+      r.w.step(100000);
+      FAIL() << "dt = 1.5 x critical must blow up";
+    } catch (const BlowUpError& e) {
+      std::printf("detected at step %lld: %s\n", static_cast<long long>(e.step), e.what());
+      EXPECT_LT(e.step, 100000);
+      EXPECT_TRUE(finite_state(r.w)) << "stopped before any NaN";
+    }
+  }
+  // The automatic step never exceeds the critical one (safety <= 1 enforced).
+  WorldSettings s;
+  s.safety = 1.5;
+  EXPECT_THROW(World{s}, std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------
+// Stiffness 1e4 to 1e9 N/m with the automatic step: a sphere and a cube
+// (manifold law) strike a wall face-on. Closed form: duration
+// pi / (omega_n sqrt(1 - zeta^2)), omega_n = sqrt(kn / m), rebound speed e v0.
+// With the gap scaled as v0 sqrt(m / kn) the problem in units of the step is
+// the same at every stiffness (dt ~ sqrt(m / kn) too), so the steps per
+// contact must be the same count at every kn.
+namespace {
+
+struct Strike {
+  double duration = 0, restitution = 0, dt = 0;
+  std::int64_t steps = 0;
+  double max_spin = 0;
+};
+
+Strike strike_wall(bool cube, double kn, double e) {
+  WorldSettings s;
+  s.laws.law = ContactLaw::manifold;
+  s.laws.material.kn = kn;
+  s.laws.restitution = e;
+  World w(s);
+  const double r = 0.005, v0 = 0.1;
+  std::uint32_t b;
+  double m;
+  if (cube) {
+    const auto shp = w.add_shape(test::box_shape(r, r, r));
+    const BodyMass bm = w.polyhedron_mass(shp, 2650);
+    m = bm.mass;
+    b = w.add_polyhedron(shp, bm, Vec3(0, 0, r + 0.5 * v0 * std::sqrt(m / kn)));
+  } else {
+    const BodyMass bm = World::sphere_mass(r, 2650);
+    m = bm.mass;
+    b = w.add_sphere(r, bm, Vec3(0, 0, r + 0.5 * v0 * std::sqrt(m / kn)));
+  }
+  w.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
+  w.set_velocity(b, Vec3(0, 0, -v0));
+  std::vector<ContactRecord> rec;
+  std::int64_t first = -1, last = -1;
+  Strike out;
+  for (int i = 0; i < 100000 && last < 0; ++i) {
+    w.step(1);
+    w.contacts(rec);
+    if (!rec.empty() && first < 0) first = w.step_count();
+    if (first >= 0 && rec.empty()) last = w.step_count();
+    out.max_spin = std::max(out.max_spin, w.angular_velocity(b).norm() * r);
+  }
+  out.dt = w.time_step().used;
+  out.steps = last - first;
+  out.duration = out.steps * out.dt;
+  out.restitution = w.velocity(b).z() / v0;
+  return out;
+}
+
+}  // namespace
+
+TEST(Extremes, StiffnessFrom1e4To1e9FollowsTheClosedForm) {
+  for (bool cube : {false, true}) {
+    for (double e : {1.0, 0.5}) {
+      const double zeta = damping_ratio_from_restitution(e);
+      std::int64_t lo = INT64_MAX, hi = 0;
+      for (double kn = 1e4; kn <= 1.01e9; kn *= 10) {
+        const Strike st = strike_wall(cube, kn, e);
+        const double m = cube ? 2650 * 1e-6 : World::sphere_mass(0.005, 2650).mass;
+        const double t = kPi / (std::sqrt(kn / m) * std::sqrt(1 - zeta * zeta));
+        std::printf("%s e = %.1f kn = %.0e: dt %.3e s, %lld steps per contact, duration / closed form %.4f, e %.4f\n",
+                    cube ? "cube" : "sphere", e, kn, st.dt, static_cast<long long>(st.steps), st.duration / t,
+                    st.restitution);
+        // contact start and end are seen at whole steps: 2 dt. The rebound:
+        // the step in which the contact ends may or may not include one more
+        // dashpot pull c e v0 dt, a change of 2 zeta (omega dt) e depending on
+        // the phase of the entry (measured: the sphere at e = 0.5 gets it,
+        // -4.5 %), plus the O((omega dt)^2) error of the integrator.
+        const double wdt = std::sqrt(kn / m) * st.dt;
+        EXPECT_NEAR(st.duration, t, 2 * st.dt) << "kn " << kn;
+        EXPECT_NEAR(st.restitution, e, e * (2 * zeta * wdt + wdt * wdt)) << "kn " << kn;
+        EXPECT_LT(st.max_spin, 1e-9) << "face-on: no rotation";
+        lo = std::min(lo, st.steps), hi = std::max(hi, st.steps);
+      }
+      EXPECT_LE(hi - lo, 1) << (cube ? "cube" : "sphere") << " e " << e << ": steps per contact vary with kn";
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Size ratio 1:100 in one scene: a 200 mm cube on the floor carries a 2 mm
+// cube and a 2 mm sphere (manifold law). The step follows the smallest body
+// (the sphere's rotation limit 2 sqrt(0.4 m / kn)); after settling each small
+// body's contact force equals its weight and the floor carries the total.
+TEST(Extremes, SizeRatio100InOneScene) {
+  WorldSettings s;
+  s.laws.law = ContactLaw::manifold;
+  s.laws.material.kn = 1e5;
+  s.laws.restitution = 0.3;
+  s.laws.local_damping = 0.3;
+  s.gravity = kG;
+  World w(s);
+  const double big = 0.1, small = 0.001, kn = s.laws.material.kn;
+  const auto big_shape = w.add_shape(test::box_shape(big, big, big));
+  const auto small_shape = w.add_shape(test::box_shape(small, small, small));
+  const BodyMass mb = w.polyhedron_mass(big_shape, 2650), mc = w.polyhedron_mass(small_shape, 2650);
+  const BodyMass ms = World::sphere_mass(small, 2650);
+  const double total = mb.mass + mc.mass + ms.mass;
+  // the big cube at its static overlap under the total weight; the small
+  // bodies touching its top face at zero depth
+  const double z_big = big - total * 9.81 / kn;
+  const auto B = w.add_polyhedron(big_shape, mb, Vec3(0, 0, z_big));
+  const auto C = w.add_polyhedron(small_shape, mc, Vec3(-0.03, 0.02, z_big + big + small));
+  const auto S = w.add_sphere(small, ms, Vec3(0.04, -0.01, z_big + big + small));
+  w.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
+  const TimeStepEstimate e = w.time_step();
+  EXPECT_EQ(e.limiting_body, S) << e.limiting;
+  const double zeta = damping_ratio_from_restitution(0.3);
+  EXPECT_NEAR(e.critical, 2 * std::sqrt(0.4 * ms.mass / kn) * (std::sqrt(1 + zeta * zeta) - zeta), 1e-12 * e.critical);
+  w.step(20000);  // 0.027 s: ~600 periods of the small bodies
+  ASSERT_TRUE(finite_state(w));
+  std::vector<ContactRecord> rec;
+  w.contacts(rec);
+  Vec3 on_c = Vec3::Zero(), on_s = Vec3::Zero();
+  for (const auto& c : rec) {
+    if (c.wall) continue;
+    const Vec3 f = c.normal_force + c.tangential_force;  // on b
+    if (c.body_b == C) on_c += f;
+    if (c.body_a == C) on_c -= f;
+    if (c.body_b == S) on_s += f;
+    if (c.body_a == S) on_s -= f;
+  }
+  const Vec3 floor = -w.wall(0).force;  // force of the floor on the bodies
+  std::printf("1:100: dt %.3e s (%s); small cube force / weight %.9f, sphere %.9f, floor / total weight %.9f\n", e.used,
+              e.limiting.c_str(), on_c.z() / (mc.mass * 9.81), on_s.z() / (ms.mass * 9.81), floor.z() / (total * 9.81));
+  EXPECT_NEAR(on_c.z(), mc.mass * 9.81, 1e-6 * mc.mass * 9.81);
+  EXPECT_NEAR(on_s.z(), ms.mass * 9.81, 1e-6 * ms.mass * 9.81);
+  EXPECT_NEAR(floor.z(), total * 9.81, 1e-6 * total * 9.81);
+  // the static overlaps m g / kn (2e-9 m for the small cube, 1e-9 m for the
+  // sphere, 2e-3 m for the big cube): the deepest point of each contact
+  // (manifold law: F = kn d_max)
+  double dc = 0, ds = 0, db = 0;
+  for (const auto& c : rec) {
+    if (c.wall) db = std::max(db, c.depth);
+    else if (c.body_a == C || c.body_b == C) dc = std::max(dc, c.depth);
+    else if (c.body_a == S || c.body_b == S) ds = std::max(ds, c.depth);
+  }
+  EXPECT_NEAR(dc, mc.mass * 9.81 / kn, 1e-6 * mc.mass * 9.81 / kn);
+  EXPECT_NEAR(ds, ms.mass * 9.81 / kn, 1e-6 * ms.mass * 9.81 / kn);
+  EXPECT_NEAR(db, total * 9.81 / kn, 1e-6 * total * 9.81 / kn);
+  // at rest: the speeds left are far below the big cube's own velocity scale
+  // omega d (0.14 m/s), from its slow (0.09 s) rocking under the off-centre loads
+  const double scale = std::sqrt(kn / mb.mass) * total * 9.81 / kn;
+  for (auto b : {B, C, S}) EXPECT_LT(w.velocity(b).norm(), 1e-6 * scale) << "body " << b;
+}
+
+// ---------------------------------------------------------------------------
+// Deep initial overlaps. Two bodies placed overlapping by delta: below the
+// detector's limit (0.5 x the bounding radius) they are pushed apart under
+// damping with a speed no higher than the undamped closed form
+// delta sqrt(kn / m_eff) (all of 1/2 kn delta^2 turned into motion); above
+// it the first step stops with a BlowUpError naming the overlap.
+namespace {
+
+World overlapping_pair(bool poly, double delta_fraction, double* r_out, double* m_out) {
+  WorldSettings s;
+  s.laws.law = ContactLaw::manifold;
+  s.laws.material.kn = 1e5;
+  s.laws.restitution = 0.3;
+  s.laws.local_damping = 0.5;
+  World w(s);
+  const double r = 0.01;
+  if (poly) {
+    const auto sh = w.add_shape(test::cut_sphere_shape(r, 80, 0.5));
+    const BodyMass m = w.polyhedron_mass(sh, 2650);
+    const double rb = w.shape(sh).bounding_radius;
+    // the support of the shape along +x and -x
+    double sx = 0;
+    for (const Vec3& v : w.shape(sh).vertices) sx = std::max(sx, v.x());
+    w.add_polyhedron(sh, m, Vec3::Zero());
+    w.add_polyhedron(sh, m, Vec3(2 * sx - delta_fraction * rb, 0, 0), {0, 0, 0, 1});  // rotated 180 deg about z
+    *r_out = rb, *m_out = m.mass;
+  } else {
+    const BodyMass m = World::sphere_mass(r, 2650);
+    w.add_sphere(r, m, Vec3::Zero());
+    w.add_sphere(r, m, Vec3(2 * r - delta_fraction * r, 0, 0));
+    *r_out = r, *m_out = m.mass;
+  }
+  return w;
+}
+
+}  // namespace
+
+TEST(Extremes, DeepInitialOverlapsResolveOrAreRefused) {
+  for (bool poly : {false, true}) {
+    for (double f : {0.2, 0.4}) {
+      double r, m;
+      World w = overlapping_pair(poly, f, &r, &m);
+      const double depth0 = [&] {
+        w.step(1);
+        return max_depth(w);
+      }();
+      double vmax = 0;
+      for (int i = 0; i < 2000; ++i) {
+        w.step(1);
+        vmax = std::max(vmax, (w.velocity(1) - w.velocity(0)).norm());
+      }
+      const double v_bound = depth0 * std::sqrt(1e5 / (m / 2)) * 1.05;
+      std::printf("%s overlap %.1f r: first-step depth %.3e m, max relative speed %.3f m/s (bound %.3f), final depth %.2e\n",
+                  poly ? "cut spheres" : "spheres", f, depth0, vmax, v_bound, max_depth(w));
+      EXPECT_TRUE(finite_state(w));
+      EXPECT_LT(vmax, v_bound);
+      EXPECT_EQ(w.contact_count(), 0u) << "pushed apart";
+    }
+    for (double f : {0.6, 1.0}) {
+      double r, m;
+      World w = overlapping_pair(poly, f, &r, &m);
+      try {
+        w.step(10);
+        FAIL() << "overlap " << f << " r must be refused";
+      } catch (const BlowUpError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(e.step, 1) << what;
+        EXPECT_NE(what.find("overlap"), std::string::npos) << what;
+        EXPECT_NE(what.find("with body 0"), std::string::npos) << what;
+        EXPECT_TRUE(finite_state(w));
+      }
+    }
+  }
+}
+
+// Growth with deep overlaps: spheres on a lattice of spacing 1.4 r grow from
+// half to full size in 500 steps (at full size they would overlap by 0.6 r,
+// beyond the detector's limit, if nothing moved) in an open box under gravity
+// and local damping. The dynamics must push them apart as they grow: no
+// blow-up, the deepest overlap during growth below the limit, and after
+// settling below 1 % of r (the static overlap of a column, ~n m g / kn).
+TEST(Extremes, FastGrowthFromDeepOverlapsSettles) {
+  WorldSettings s;
+  s.laws.material.kn = 1e5;
+  s.laws.restitution = 0.3;
+  s.laws.local_damping = 0.5;
+  s.gravity = kG;
+  World w(s);
+  const double r = 0.01;
+  const BodyMass m = World::sphere_mass(r, 2650);
+  const int side = 4;
+  for (int i = 0; i < side * side * side; ++i)
+    w.add_sphere(r, m, Vec3(1.4 * r * (i % side), 1.4 * r * ((i / side) % side), r + 1.4 * r * (i / (side * side))) +
+                            Vec3(1e-4 * (i % 3), 1e-4 * (i % 5), 0));
+  const double lo = -5 * r, hi = 1.4 * r * (side - 1) + 5 * r;
+  w.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
+  for (int k = 0; k < 2; ++k) {
+    w.add_wall(Wall::plane(Vec3::Unit(k) * lo, Vec3::Unit(k)));
+    w.add_wall(Wall::plane(Vec3::Unit(k) * hi, -Vec3::Unit(k)));
+  }
+  for (std::uint32_t b = 0; b < w.body_count(); ++b) w.set_scale(b, 0.5);
+  double deepest = 0;
+  const int stages = 10;
+  for (int k = 1; k <= stages; ++k) {
+    for (std::uint32_t b = 0; b < w.body_count(); ++b) w.set_scale(b, 0.5 + 0.5 * k / stages);
+    for (int i = 0; i < 50; ++i) {
+      w.step(1);
+      deepest = std::max(deepest, max_depth(w));
+    }
+  }
+  w.step(static_cast<std::int64_t>(0.3 / w.time_step().used));
+  ASSERT_TRUE(finite_state(w));
+  std::printf("fast growth: deepest overlap during growth %.3f r, after settling %.2e r\n", deepest / r,
+              max_depth(w) / r);
+  EXPECT_LT(deepest, 0.5 * r);
+  EXPECT_LT(max_depth(w), 0.01 * r);
+}
