@@ -8,6 +8,7 @@
 // with its couple, is exactly the energy gradient); the dashpot and the
 // tangential spring act at that point.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "polydem/contact/sphere_contacts.hpp"
@@ -308,16 +309,52 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
       add_sphere_contact(sc, k);
     }
   } else {
-    const std::uint32_t na = sphere_count(a), nb = sphere_count(b);
-    for (std::uint32_t i = 0; i < na; ++i) {
-      Vec3 ca;
-      double ra;
-      sphere_at(a, i, ca, ra);
-      for (std::uint32_t j = 0; j < nb; ++j) {
-        Vec3 cb;
-        double rb;
-        sphere_at(b, j, cb, rb);
-        add_sphere_contact(sphere_sphere(ca, ra, cb, rb), i * 65536u + j);
+    // Sphere and clump pairs. Only a member that reaches the other body's
+    // bounding sphere can touch one of its members: farther than r_i + R from
+    // the other's centre means farther than r_i + r_j from every member j
+    // (the margin covers the rounding of R). The members that remain keep
+    // their order, so the contacts are those of the all-pairs loop.
+    constexpr std::uint32_t kMaxMembers = 256;  // larger clumps take the all-pairs loop
+    struct Near {
+      std::array<Vec3, kMaxMembers> centre;
+      std::array<double, kMaxMembers> radius;
+      std::array<std::uint32_t, kMaxMembers> index;
+      std::uint32_t count = 0;
+    };
+    const auto near = [&](std::uint32_t body, std::uint32_t other, Near& out) {
+      out.count = 0;
+      const std::uint32_t n = sphere_count(body);
+      const bool filter = n > 1;
+      for (std::uint32_t k = 0; k < n; ++k) {
+        Vec3 c;
+        double r;
+        sphere_at(body, k, c, r);
+        const double reach = (r + radius[other]) * (1 + 1e-9);
+        if (filter && (c - x[other]).squaredNorm() > reach * reach) continue;
+        out.centre[out.count] = c, out.radius[out.count] = r, out.index[out.count] = k;
+        ++out.count;
+      }
+    };
+    if (sphere_count(a) <= kMaxMembers && sphere_count(b) <= kMaxMembers) {
+      Near na, nb;  // on the stack: ~18 kB
+      near(a, b, na);
+      near(b, a, nb);
+      for (std::uint32_t i = 0; i < na.count; ++i)
+        for (std::uint32_t j = 0; j < nb.count; ++j)
+          add_sphere_contact(sphere_sphere(na.centre[i], na.radius[i], nb.centre[j], nb.radius[j]),
+                             na.index[i] * 65536u + nb.index[j]);
+    } else {
+      const std::uint32_t na = sphere_count(a), nb = sphere_count(b);
+      for (std::uint32_t i = 0; i < na; ++i) {
+        Vec3 ca;
+        double ra;
+        sphere_at(a, i, ca, ra);
+        for (std::uint32_t j = 0; j < nb; ++j) {
+          Vec3 cb;
+          double rb;
+          sphere_at(b, j, cb, rb);
+          add_sphere_contact(sphere_sphere(ca, ra, cb, rb), i * 65536u + j);
+        }
       }
     }
   }
