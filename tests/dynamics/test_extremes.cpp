@@ -435,3 +435,246 @@ TEST(Extremes, FastGrowthFromDeepOverlapsSettles) {
   EXPECT_LT(deepest, 0.5 * r);
   EXPECT_LT(max_depth(w), 0.01 * r);
 }
+
+// ---------------------------------------------------------------------------
+// Face-face resting contacts held for 1e6 steps (1e5 under sanitizers). A
+// cube (half side a = 5 mm, manifold law, kn = 1e5, mu = 0.4) rests flat on
+// the floor, or on a second cube resting on the floor. It starts displaced
+// from the static overlap d0 = m g / kn by 0.3 d0 up and tilted by 0.2 d0 / a,
+// so all four corners stay in contact while it rocks and bounces and the
+// contact points keep swapping order (the deepest corner changes every
+// half period). Measured over 10 windows:
+//   jitter: the rms of |v| and of |omega| a per window; undamped it must not
+//     grow (last window within 10 % of the first: the symplectic integrator
+//     with a conservative contact keeps the oscillation's energy), damped it
+//     must fall (each window at most the previous one) to round-off;
+//   creep: the horizontal drift of the top cube's centre (relative to the
+//     cube below) stays below mu m g / ks, the largest stretch of the
+//     tangential springs before sliding: more than that is slip, i.e. creep;
+//     undamped, the window mean of the height does not drift (1e-3 d0);
+//     damped, the body comes to rest at the static height.
+namespace {
+
+struct Hold {
+  std::vector<double> rms_v, rms_w, mean_u;
+  double max_drift = 0, d0 = 0, slip_bound = 0, final_u = 0;
+  double energy_first = 0, energy_last = 0;
+};
+
+Hold hold_resting(bool on_cube, double e, std::int64_t steps) {
+  WorldSettings s;
+  s.laws.law = ContactLaw::manifold;
+  s.laws.material.kn = 1e5;
+  s.laws.restitution = e;
+  s.gravity = kG;
+  World w(s);
+  const double a = 0.005, kn = s.laws.material.kn;
+  const auto shp = w.add_shape(test::box_shape(a, a, a));
+  const BodyMass m = w.polyhedron_mass(shp, 2650);
+  const double d0 = m.mass * 9.81 / kn;
+  Hold out;
+  out.d0 = d0;
+  out.slip_bound = s.laws.material.friction * m.mass * 9.81 / (kn / s.laws.material.kn_ks);
+  std::uint32_t low = 0, top;
+  double z_eq;
+  if (on_cube) {
+    // the lower cube at its static overlap under both weights
+    low = w.add_polyhedron(shp, m, Vec3(0, 0, a - 2 * d0));
+    z_eq = a - 2 * d0 + 2 * a - d0;
+  } else {
+    z_eq = a - d0;
+  }
+  const double tilt = 0.2 * d0 / a;
+  top = w.add_polyhedron(shp, m, Vec3(0, 0, z_eq + 0.3 * d0), {std::cos(tilt / 2), std::sin(tilt / 2), 0, 0});
+  w.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
+  auto rel = [&] { return on_cube ? Vec3(w.position(top) - w.position(low)) : w.position(top); };
+  const Vec3 x0 = rel();
+  const int windows = 10, sample = 10;
+  const std::int64_t per_window = steps / windows;
+  w.reset_energy();
+  for (int k = 0; k < windows; ++k) {
+    double sv = 0, sw = 0, su = 0;
+    int n = 0;
+    for (std::int64_t i = 0; i < per_window; i += sample) {
+      w.step(sample);
+      const Vec3 v = on_cube ? Vec3(w.velocity(top) - w.velocity(low)) : w.velocity(top);
+      const Vec3 om = w.angular_velocity(top);
+      sv += v.squaredNorm(), sw += om.squaredNorm() * a * a;
+      const Vec3 x = rel();
+      su += w.position(top).z() - z_eq;
+      out.max_drift = std::max(out.max_drift, Vec3(x.x() - x0.x(), x.y() - x0.y(), 0).norm());
+      ++n;
+    }
+    out.rms_v.push_back(std::sqrt(sv / n));
+    out.rms_w.push_back(std::sqrt(sw / n));
+    out.mean_u.push_back(su / n);
+    const double bal = std::abs(w.energy().balance);
+    if (k == 0) out.energy_first = bal;
+    out.energy_last = bal;
+  }
+  out.final_u = w.position(top).z() - z_eq;
+  EXPECT_TRUE(finite_state(w));
+  return out;
+}
+
+
+void check_hold(bool on_cube, double e) {
+  const std::int64_t steps = kSanitized ? 100000 : 1000000;
+  const Hold h = hold_resting(on_cube, e, steps);
+  const char* what = on_cube ? "cube on cube" : "cube on floor";
+  std::printf("%s, e = %.1f, %lld steps: rms v first %.3e last %.3e m/s; rms omega a first %.3e last %.3e m/s; "
+              "drift %.3e m (bound %.3e); mean height - static first %.3e last %.3e d0, final %.2e d0; energy balance "
+              "%.3e -> %.3e J\n",
+              what, e, static_cast<long long>(steps), h.rms_v.front(), h.rms_v.back(), h.rms_w.front(), h.rms_w.back(),
+              h.max_drift, h.slip_bound, h.mean_u.front() / h.d0, h.mean_u.back() / h.d0, h.final_u / h.d0,
+              h.energy_first, h.energy_last);
+  EXPECT_LT(h.max_drift, h.slip_bound) << what << " e " << e << ": creep";
+  if (e == 1.0) {
+    EXPECT_LT(h.rms_v.back(), 1.1 * h.rms_v.front()) << what << ": jitter grows";
+    EXPECT_LT(h.rms_w.back(), 1.1 * h.rms_w.front()) << what << ": jitter grows";
+    // the window mean sits 0.128 d0 above the static height (F = kn d_max:
+    // the deepest corner carries the weight while the cube rocks) and stays there
+    EXPECT_LT(std::abs(h.mean_u.back() - h.mean_u.front()), 1e-3 * h.d0) << what << ": the mean height creeps";
+  } else {
+    for (std::size_t k = 1; k < h.rms_v.size(); ++k) {
+      EXPECT_LE(h.rms_v[k], h.rms_v[k - 1] + 1e-15) << what << " window " << k;
+      EXPECT_LE(h.rms_w[k], h.rms_w[k - 1] + 1e-15) << what << " window " << k;
+    }
+    EXPECT_LT(h.rms_v.back(), 1e-12) << what << ": at rest";
+    // on the floor the rest height is the static one to round-off; on a cube
+    // the tangential springs locked in while settling hold a small offset
+    // (measured 1.5e-5 d0)
+    EXPECT_LT(std::abs(h.final_u), (on_cube ? 1e-4 : 1e-9) * h.d0) << what;
+  }
+}
+
+}  // namespace
+
+TEST(Extremes, FaceFaceOnFloorHeldFor1e6Steps) {
+  check_hold(false, 1.0);
+  check_hold(false, 0.3);
+}
+
+TEST(Extremes, FaceFaceOnCubeDampedHeldFor1e6Steps) { check_hold(true, 0.3); }
+
+// Known limit (docs/stability.md): undamped, a cube rocking on another cube
+// gains energy. Measured over 2e5 steps: the energy balance grows by ~1.5e-6 J
+// per 2e4 steps (50x the initial 3e-10 J within the first 2e4), which
+// friction turns into slip (2.9e-5 m over 1e6 steps, 110x mu m g / ks); with
+// friction 0 the top cube is launched after ~1.7e5 steps and slides off; the
+// point law does the same. On the floor (a fixed normal) the same rocking
+// keeps its energy. The body-body contact's normal follows the tilted faces,
+// and its force is not the gradient of an energy; fixing it is a contact-law
+// change, not done here.
+TEST(Extremes, DISABLED_FaceFaceOnCubeUndampedHeldFor1e6Steps) { check_hold(true, 1.0); }
+
+// ---------------------------------------------------------------------------
+// Quaternion drift over 1e6 steps (1e5 under sanitizers): a free asymmetric
+// box (NO_SQUISH, q not renormalised) and a free sphere (q rotated exactly and
+// renormalised each step) spinning at omega dt ~ 0.02 rad per step. Each step
+// rounds q's components (~eps each); a random walk over n steps gives
+// ||q| - 1| ~ sqrt(n) eps = 2e-13 at 1e6; bound 1e-11 (50x; the linear worst
+// case n eps is 2e-10). The world angular momentum of the free body is
+// conserved to the same order (bound 1e-10 relative) and the kinetic energy
+// is bounded (second-order splitting: relative error O((omega dt)^2), 1e-4).
+TEST(Extremes, QuaternionDriftOver1e6Steps) {
+  const std::int64_t steps = kSanitized ? 100000 : 1000000;
+  World w;  // automatic step: 7.8e-7 s (kn = 1e6, the box's rotation limit)
+  const auto shp = w.add_shape(test::box_shape(0.001, 0.002, 0.003));
+  const auto box = w.add_polyhedron(shp, w.polyhedron_mass(shp, 2650), Vec3::Zero(), {0.9, 0.3, -0.2, 0.1});
+  const auto ball = w.add_sphere(0.002, World::sphere_mass(0.002, 2650), Vec3(1, 0, 0));
+  w.set_angular_velocity(box, Vec3(4000, 20000, 9000));  // |omega| dt = 0.017
+  w.set_angular_velocity(ball, Vec3(-15000, 7000, 3000));
+  const Vec3 l0 = w.angular_momentum(box), lb0 = w.angular_momentum(ball);
+  w.reset_energy();
+  const double ke0 = w.energy().kinetic();
+  double dq = 0, dqb = 0, dl = 0, de = 0;
+  for (std::int64_t i = 0; i < steps; i += 1000) {
+    w.step(1000);
+    dq = std::max(dq, std::abs(norm4(w.orientation(box)) - 1));
+    dqb = std::max(dqb, std::abs(norm4(w.orientation(ball)) - 1));
+    dl = std::max(dl, (w.angular_momentum(box) - l0).norm() / l0.norm());
+    de = std::max(de, std::abs(w.energy().kinetic() - ke0) / ke0);
+  }
+  const double lb = (w.angular_momentum(ball) - lb0).norm() / lb0.norm();
+  std::printf("quaternion drift over %lld steps: box ||q| - 1| %.2e, sphere %.2e; |dL| / L box %.2e, sphere %.2e; "
+              "kinetic energy error %.2e\n",
+              static_cast<long long>(steps), dq, dqb, dl, lb, de);
+  EXPECT_LT(dq, 1e-11);
+  EXPECT_LT(dqb, 1e-11);
+  EXPECT_LT(dl, 1e-10);
+  EXPECT_LT(lb, 1e-10);
+  EXPECT_LT(de, 1e-4);
+}
+
+// ---------------------------------------------------------------------------
+// A scene 1e3 m from the origin: a cube resting on a cube on the floor is
+// struck face-on by a third cube dropped on it off-centre, and a sphere
+// drops onto the floor beside them, with friction and damping (manifold law),
+// 20000 steps, once at the origin and once shifted by (1e3, 1e3, 1e3) m.
+// Positions near 1e3 m are rounded to ulp(1e3) = 1.1e-13 m at every update,
+// so the two runs differ by such roundings accumulated over the steps.
+// Bound: 4 n ulp(1e3) for the positions (each step rounds at 1e3 m four
+// times: the update x += h v, the difference of the two bodies' positions in
+// the contact, the lever arms c - x_a and c - x_b; accumulated linearly:
+// 9.1e-9 m after 20000 steps), omega times that for the velocities (the
+// contact turns a position error into a velocity error at its frequency
+// omega = sqrt(kn / m)), that over the half side for the rotations.
+// A tilted (edge-first) drop is chaotic: the first rounding differences grow
+// at every change of the contacts' corners, and no such bound holds for one
+// trajectory (measured: 4e-7 m and 2e-3 in q after 20000 steps); it is checked
+// only to stay finite and to agree to 1 % of the size.
+TEST(Extremes, SceneShiftedBy1e3MetresAgreesWithinRounding) {
+  const double a = 0.005;
+  auto run = [&](bool tilted, const Vec3& shift, std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<Quat4>& q) {
+    WorldSettings s;
+    s.laws.law = ContactLaw::manifold;
+    s.laws.material.kn = 1e5;
+    s.laws.restitution = 0.5;
+    s.gravity = kG;
+    World w(s);
+    const auto shp = w.add_shape(test::box_shape(a, a, a));
+    const BodyMass m = w.polyhedron_mass(shp, 2650);
+    const double d0 = m.mass * 9.81 / 1e5;
+    w.add_polyhedron(shp, m, shift + Vec3(0, 0, a - 2 * d0));
+    const Quat4 q0 = tilted ? Quat4{0.98, 0.1, 0.15, 0.05} : Quat4{1, 0, 0, 0};
+    w.add_polyhedron(shp, m, shift + Vec3(0.001, -0.0005, 3 * a + 0.002), q0);
+    w.add_sphere(a, World::sphere_mass(a, 2650), shift + Vec3(0.02, 0.003, a + 0.003));
+    w.add_wall(Wall::plane(shift, Vec3::UnitZ()));
+    w.step(20000);
+    EXPECT_TRUE(finite_state(w));
+    for (std::uint32_t b = 0; b < w.body_count(); ++b) {
+      x.push_back(w.position(b) - shift);
+      v.push_back(w.velocity(b));
+      q.push_back(w.orientation(b));
+    }
+    return w.time_step().used;
+  };
+  const double ulp = std::nextafter(1e3, 2e3) - 1e3;
+  const double n = 20000, omega = std::sqrt(1e5 / (2650 * 1e-6));
+  const double bx = 4 * n * ulp, bv = omega * bx, bq = bx / a;
+  for (bool tilted : {false, true}) {
+    std::vector<Vec3> x0, v0, x1, v1;
+    std::vector<Quat4> q0, q1;
+    const double dt = run(tilted, Vec3::Zero(), x0, v0, q0);
+    run(tilted, Vec3::Constant(1e3), x1, v1, q1);
+    double ex = 0, ev = 0, eq = 0;
+    for (std::size_t b = 0; b < x0.size(); ++b) {
+      ex = std::max(ex, (x1[b] - x0[b]).norm());
+      ev = std::max(ev, (v1[b] - v0[b]).norm());
+      for (int k = 0; k < 4; ++k) eq = std::max(eq, std::abs(q1[b][k] - q0[b][k]));
+    }
+    std::printf("shift 1e3 m, %s, %g steps (dt %.2e s): |dx| %.2e m (bound %.2e), |dv| %.2e m/s (bound %.2e), |dq| "
+                "%.2e (bound %.2e)\n",
+                tilted ? "tilted drop" : "face-on drop", n, dt, ex, bx, ev, bv, eq, bq);
+    EXPECT_LT(x0[1].z(), 3 * a) << "the top cube has landed";
+    if (tilted) {
+      EXPECT_LT(ex, 0.01 * a);
+      continue;
+    }
+    EXPECT_LT(ex, bx);
+    EXPECT_LT(ev, bv);
+    EXPECT_LT(eq, bq);
+    EXPECT_GT(ex, 0) << "the shift must change the rounding (else the test sees nothing)";
+  }
+}
