@@ -7,6 +7,33 @@
 
 namespace polydem {
 
+void ConvexShape::compute_normal_radius() {
+  const std::size_t nf = face_planes.size();
+  // Nearest other normal of each face: a sweep over the normals sorted by x,
+  // stopping once the x gap alone exceeds the nearest distance found.
+  std::vector<std::uint32_t> order(nf);
+  for (std::uint32_t f = 0; f < nf; ++f) order[f] = f;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t i, std::uint32_t j) {
+    return face_planes[i].normal.x() < face_planes[j].normal.x() || (face_planes[i].normal.x() == face_planes[j].normal.x() && i < j);
+  });
+  std::vector<double> best(nf, INFINITY);  // squared distance to the nearest other normal
+  for (std::size_t p = 0; p < nf; ++p) {
+    const std::uint32_t fp = order[p];
+    const Vec3& np = face_planes[fp].normal;
+    auto visit = [&](std::size_t q) {
+      const Vec3& nq = face_planes[order[q]].normal;
+      const double dx = nq.x() - np.x();
+      if (dx * dx >= best[fp]) return false;  // every normal beyond q is at least as far in x
+      best[fp] = std::min(best[fp], (nq - np).squaredNorm());
+      return true;
+    };
+    for (std::size_t q = p + 1; q < nf && visit(q); ++q) {}
+    for (std::size_t q = p; q-- > 0 && visit(q);) {}
+  }
+  normal_radius.resize(nf);
+  for (std::size_t f = 0; f < nf; ++f) normal_radius[f] = std::isfinite(best[f]) ? 0.5 * std::sqrt(best[f]) : 0.0;
+}
+
 void ConvexShape::finalize() {
   const std::size_t nf = face_offsets.size() - 1;
   face_planes.resize(nf);
@@ -28,6 +55,7 @@ void ConvexShape::finalize() {
     for (std::uint32_t v : fv) off = std::max(off, face_planes[f].normal.dot(vertices[v]));
     face_planes[f].offset = off;
   }
+  compute_normal_radius();
   // Vertex adjacency from face edges (each undirected edge once per side).
   std::vector<std::vector<std::uint32_t>> nbr(vertices.size());
   for (std::size_t f = 0; f < nf; ++f) {

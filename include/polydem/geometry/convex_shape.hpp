@@ -24,6 +24,11 @@ struct ConvexShape {
   /// Neighbours of vertex v: adjacency[adjacency_offsets[v] .. adjacency_offsets[v+1]).
   std::vector<std::uint32_t> adjacency_offsets{0};
   std::vector<std::uint32_t> adjacency;
+  /// Per face f: half the smallest distance |n_f - n_g| between its unit
+  /// normal and any other face's (0 when another face has the same normal).
+  /// A unit direction d with |d - n_f| < normal_radius[f] has f as its unique
+  /// most aligned face. Derived from face_planes by finalize().
+  std::vector<double> normal_radius;
   /// max |v| over the vertices: radius of the body-frame bounding sphere [m].
   double bounding_radius = 0.0;
 
@@ -43,8 +48,11 @@ struct ConvexShape {
   /// shape must have vertices.
   std::uint32_t support(const Vec3& direction, std::uint32_t hint = 0) const;
 
-  /// Recomputes face planes, adjacency and bounding radius from vertices and faces.
+  /// Recomputes face planes, normal radii, adjacency and bounding radius from
+  /// vertices and faces.
   void finalize();
+  /// Recomputes normal_radius from face_planes alone (O(F log F) typical).
+  void compute_normal_radius();
 
   /// Closed, convex, outward-oriented and finite, within `tolerance` relative
   /// to the bounding radius. On failure returns false and describes why in `why`.
