@@ -181,6 +181,32 @@ void BM_Manifold(benchmark::State& state) {
 }
 BENCHMARK(BM_Manifold);
 
+// contact_manifold alone on the persistent path: the contacts of the moving
+// pairs are found first; the timed loop reuses each pair's ContactCache (the
+// manifold's face hints) from step to step.
+void BM_ManifoldPersistent(benchmark::State& state) {
+  const Setup& s = Setup::get();
+  ContactWorkspace ws;
+  std::vector<ContactCache> caches(s.overlapping.size());
+  std::vector<ConvexContact> contacts;  // [step * pairs + k]
+  for (int step = 0; step < Setup::kSteps; ++step)
+    for (std::size_t k = 0; k < s.overlapping.size(); ++k) {
+      const Pair& p = s.overlapping[k];
+      contacts.push_back(collide(*p.a, p.pa, *p.b, s.paths[k][step], caches[k], ws));
+    }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i % s.overlapping.size();
+    const std::size_t step = (i / s.overlapping.size()) % Setup::kSteps;
+    ++i;
+    const Pair& p = s.overlapping[k];
+    const ConvexContact& c = contacts[step * s.overlapping.size() + k];
+    benchmark::DoNotOptimize(contact_manifold(*p.a, p.pa, *p.b, s.paths[k][step], c, caches[k], ws).count);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ManifoldPersistent);
+
 void BM_ExactOverlap(benchmark::State& state) {
   const Setup& s = Setup::get();
   ContactWorkspace ws;
@@ -223,7 +249,7 @@ void BM_CollideAndManifoldWarm(benchmark::State& state) {
     const Pair& p = s.overlapping[k];
     const Pose& pb = s.paths[k][step];
     const ConvexContact c = collide(*p.a, p.pa, *p.b, pb, caches[k], ws);
-    benchmark::DoNotOptimize(contact_manifold(*p.a, p.pa, *p.b, pb, c, ws).count);
+    benchmark::DoNotOptimize(contact_manifold(*p.a, p.pa, *p.b, pb, c, caches[k], ws).count);
   }
   state.SetItemsProcessed(state.iterations());
 }

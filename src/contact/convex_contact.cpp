@@ -165,7 +165,6 @@ ConvexContact run(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b
     Penetration p;
     if (certify(pair, cache, tol, p)) {
       cache.direction = p.n;
-      if (cache.age < UINT32_MAX) ++cache.age;
       out.status = ContactStatus::penetrating;
       out.distance = -p.depth;
       out.from_cache = true;
@@ -173,7 +172,6 @@ ConvexContact run(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b
       return out;
     }
   }
-  cache.age = 0;
   const GjkSettings gs{settings.relative_tolerance, settings.gjk_max_iterations, settings.max_distance};
   const GjkResult g = detail::gjk_fitted(pair, gs, &cache);
   out.gjk_iterations = static_cast<std::uint8_t>(std::min(g.iterations, 255));

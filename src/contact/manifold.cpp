@@ -7,16 +7,43 @@
 
 namespace polydem {
 
-ContactManifold contact_manifold(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
-                                 const ConvexContact& contact, ContactWorkspace& ws,
-                                 const ManifoldSettings& settings) {
+namespace {
+
+/// What a face hint tells about the faces' alignment with a direction d.
+enum class HintResult {
+  none,   ///< nothing certified: scan all faces
+  exact,  ///< the hint is the face most_aligned_face(d) returns, value exact
+  below,  ///< every face has normal . d < the alignment threshold
+};
+
+/// Certificates from one face h (ConvexShape::normal_radius r_h; t = |d - n_h|):
+/// for every face g, n_g . d = (|n_g|^2 + |d|^2 - |n_g - d|^2) / 2, so the most
+/// aligned face is the normal nearest to d; every other normal is at least
+/// 2 r_h - t from d (triangle inequality). t < r_h (with a margin far above the
+/// rounding of the dot products) makes h the unique maximum of the computed
+/// scores, hence the full scan's answer; min(t, 2 r_h - t) large enough bounds
+/// every score below `alignment`.
+HintResult certify_hint(const ConvexShape& s, const Vec3& d, std::uint32_t h, double alignment,
+                        detail::FaceExtreme& out) {
+  if (h >= s.face_count() || s.normal_radius.size() != s.face_count()) return HintResult::none;
+  const Plane& p = s.face_planes[h];
+  const double r = s.normal_radius[h];
+  const double t = (d - p.normal).norm();
+  // 2 r (r - t) >= 2e-14 at r >= 1e-5: ten times the dot products' rounding.
+  if (r >= 1e-5 && t + 1e-9 < r) {
+    out = {h, p.normal.dot(d)};
+    return HintResult::exact;
+  }
+  const double l = std::min(t, 2 * r - t);
+  if (l > 0 && 0.5 * (1 + d.squaredNorm() - l * l) + 1e-12 < alignment) return HintResult::below;
+  return HintResult::none;
+}
+
+ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
+                         const ConvexContact& contact, ContactCache* cache, ContactWorkspace& ws,
+                         const ManifoldSettings& settings) {
   ContactManifold m;
   m.normal = contact.normal;
-  const Vec3 na = pose_a.direction_to_body(contact.normal);   // in A's frame
-  const Vec3 nb = pose_b.direction_to_body(-contact.normal);  // in B's frame
-  const detail::FaceExtreme ea = detail::most_aligned_face(a, na), eb = detail::most_aligned_face(b, nb);
-  const double ca = ea.value, cb = eb.value;
-  const std::uint32_t fa = ea.face, fb = eb.face;
   auto single = [&] {
     m.count = 1;
     m.points[0] = {0.5 * (contact.point_a + contact.point_b), -contact.distance};
@@ -24,7 +51,39 @@ ContactManifold contact_manifold(const ConvexShape& a, const Pose& pose_a, const
     return m;
   };
   if (contact.status != ContactStatus::penetrating && contact.status != ContactStatus::touching) return single();
-  if (std::max(ca, cb) < settings.face_alignment) return single();
+  const Vec3 na = pose_a.direction_to_body(contact.normal);   // in A's frame
+  const Vec3 nb = pose_b.direction_to_body(-contact.normal);  // in B's frame
+  const double align = settings.face_alignment;
+  // The most aligned faces, as a scan of all faces finds them: from the
+  // cached hints where their certificates hold, else by the scan.
+  detail::FaceExtreme ea, eb;
+  HintResult ha = HintResult::none, hb = HintResult::none;
+  if (cache) {
+    ha = certify_hint(a, na, cache->manifold_face_a, align, ea);
+    hb = certify_hint(b, nb, cache->manifold_face_b, align, eb);
+  }
+  auto scan_a = [&] {
+    ea = detail::most_aligned_face(a, na), ha = HintResult::exact;
+    if (cache) cache->manifold_face_a = ea.face < ContactCache::kNoFace ? ea.face : ContactCache::kNoFace;
+  };
+  auto scan_b = [&] {
+    eb = detail::most_aligned_face(b, nb), hb = HintResult::exact;
+    if (cache) cache->manifold_face_b = eb.face < ContactCache::kNoFace ? eb.face : ContactCache::kNoFace;
+  };
+  auto below = [&](HintResult h, const detail::FaceExtreme& e) {
+    return h == HintResult::below || (h == HintResult::exact && e.value < align);
+  };
+  // Single point when no face of either body reaches the threshold
+  // (max(ca, cb) < alignment); scan only what decides it.
+  auto decided_single = [&] { return below(ha, ea) && below(hb, eb); };
+  if (!decided_single() && ha == HintResult::none) scan_a();
+  if (!decided_single() && hb == HintResult::none) scan_b();
+  if (decided_single()) return single();
+  if (ha != HintResult::exact) scan_a();
+  if (hb != HintResult::exact) scan_b();
+  const double ca = ea.value, cb = eb.value;
+  const std::uint32_t fa = ea.face, fb = eb.face;
+  if (std::max(ca, cb) < align) return single();
   m.reference_on_a = ca >= cb;
   const ConvexShape& ref = m.reference_on_a ? a : b;
   const ConvexShape& inc = m.reference_on_a ? b : a;
@@ -41,17 +100,32 @@ ContactManifold contact_manifold(const ConvexShape& a, const Pose& pose_a, const
   for (std::uint32_t v : inc.face(m.incident_face))
     cur->push_back(inc_in_ref.rotation * inc.vertices[v] + inc_in_ref.position);
   const auto rf = ref.face(m.reference_face);
+  std::vector<double>& depth = ws.depth;  // first the side distances of each pass
   for (std::size_t i = 0; i < rf.size() && !cur->empty(); ++i) {
     const Vec3& r0 = ref.vertices[rf[i]];
     const Vec3& r1 = ref.vertices[rf[i + 1 == rf.size() ? 0 : i + 1]];
     const Vec3 side = (r1 - r0).cross(rp.normal);  // outward for a CCW face
+    const double offset = side.dot(r0);
+    // Each corner's distance once; a side that cuts nothing leaves the
+    // polygon as it is (the clip would copy it unchanged).
+    const std::size_t nc = cur->size();
+    depth.resize(nc);
+    bool cuts = false;
+    for (std::size_t k = 0; k < nc; ++k) {
+      depth[k] = side.dot((*cur)[k]) - offset;
+      cuts |= depth[k] > 0;
+    }
+    if (!cuts) continue;
     nxt->clear();
-    detail::clip_polygon(cur->data(), cur->size(), side, side.dot(r0), *nxt);
+    const Vec3* poly = cur->data();
+    const double* dist = depth.data();
+    detail::clip_polygon_by(
+        nc, [&](std::size_t k) -> const Vec3& { return poly[k]; }, [&](std::size_t k) { return dist[k]; }, *nxt,
+        nullptr);
     std::swap(cur, nxt);
   }
   // Keep the points below the reference plane (within the margin), in place.
   std::vector<Vec3>& pts = *cur;
-  std::vector<double>& depth = ws.depth;
   depth.clear();
   int n = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -98,6 +172,20 @@ ContactManifold contact_manifold(const ConvexShape& a, const Pose& pose_a, const
   m.clipped = true;
   for (int k = 0; k < count; ++k) m.points[k] = {pr.to_world(pts[pick[k]]), depth[pick[k]]};
   return m;
+}
+
+}  // namespace
+
+ContactManifold contact_manifold(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
+                                 const ConvexContact& contact, ContactWorkspace& ws,
+                                 const ManifoldSettings& settings) {
+  return manifold(a, pose_a, b, pose_b, contact, nullptr, ws, settings);
+}
+
+ContactManifold contact_manifold(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
+                                 const ConvexContact& contact, ContactCache& cache, ContactWorkspace& ws,
+                                 const ManifoldSettings& settings) {
+  return manifold(a, pose_a, b, pose_b, contact, &cache, ws, settings);
 }
 
 }  // namespace polydem

@@ -279,7 +279,7 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
         if (law.law == ContactLaw::point) {
           cand[nc++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, dep, lp.kn * dep, 1.0, 0u};
         } else {
-          const ContactManifold man = contact_manifold(sa, pa, sb, pb, cc, ts.contact, settings.manifold);
+          const ContactManifold man = contact_manifold(sa, pa, sb, pb, cc, s.cache, ts.contact, settings.manifold);
           double sum = 0;
           for (int i = 0; i < man.count; ++i) sum += std::max(0.0, man.points[i].depth);
           if (man.count == 0 || !(sum > 0)) {

@@ -105,6 +105,7 @@ TEST(ContactWorkspace, HotCallsAllocateNothingAfterWarmUp) {
       const P& p = pairs[k];
       const ConvexContact c = collide(*p.a, p.pa, *p.b, p.pb, caches[k], ws);
       sink += contact_manifold(*p.a, p.pa, *p.b, p.pb, c, ws).count;
+      sink += contact_manifold(*p.a, p.pa, *p.b, p.pb, c, caches[k], ws).count;
       sink += exact_overlap(*p.a, p.pa, *p.b, p.pb, ws).volume;
       sink += wall_contact(*p.a, p.pa, floor, ws).volume;
       sink += collide(*p.a, p.pa, *p.b, p.pb, ws).distance;

@@ -40,8 +40,11 @@ struct ContactCache {
   /// along its opposite: the far side used to certify a cached penetration).
   std::uint32_t hint_a = 0, hint_b = 0;
   std::uint32_t apex_a = 0, apex_b = 0;
-  /// Steps since the cache was filled from scratch (saturating).
-  std::uint32_t age = 0;
+  /// Reference / incident face candidates of contact_manifold(): the faces of
+  /// A and of B most aligned with the last normal (kNoFace: none). Hints only:
+  /// a face is used only under its normal-cone certificate, so any value is safe.
+  static constexpr std::uint16_t kNoFace = 0xFFFF;
+  std::uint16_t manifold_face_a = kNoFace, manifold_face_b = kNoFace;
   std::uint8_t simplex_count = 0;
   ContactFeature feature = ContactFeature::none;
   CacheState state = CacheState::empty;

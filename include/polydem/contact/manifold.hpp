@@ -12,6 +12,7 @@
 // edge-edge) get the single witness point.
 #include <cstdint>
 
+#include "polydem/contact/contact_cache.hpp"
 #include "polydem/contact/contact_workspace.hpp"
 #include "polydem/contact/convex_contact.hpp"
 
@@ -45,6 +46,15 @@ struct ManifoldSettings {
 /// to the largest face.
 ContactManifold contact_manifold(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
                                  const ConvexContact& contact, ContactWorkspace& ws,
+                                 const ManifoldSettings& settings = {});
+
+/// The same manifold (bit for bit), faster for a persistent contact: `cache`
+/// is the pair's ContactCache (the one given to collide()); its manifold face
+/// hints are read and updated. A hinted face is taken only when the direction
+/// lies in its certified normal cone (ConvexShape::normal_radius), otherwise
+/// all faces are scanned, so any cache content gives the same answer.
+ContactManifold contact_manifold(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
+                                 const ConvexContact& contact, ContactCache& cache, ContactWorkspace& ws,
                                  const ManifoldSettings& settings = {});
 
 }  // namespace polydem
