@@ -1,5 +1,6 @@
 #include "polydem/contact/manifold.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "face_scan.hpp"
@@ -101,10 +102,32 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
     cur->push_back(inc_in_ref.rotation * inc.vertices[v] + inc_in_ref.position);
   const auto rf = ref.face(m.reference_face);
   std::vector<double>& depth = ws.depth;  // first the side distances of each pass
+  // A sphere around the polygon (the mean of its corners, the farthest corner's
+  // distance): a side plane it lies inside by more than a slack far above the
+  // rounding of the corners' distances cannot cut it, and those distances need
+  // not be computed. Clipping only shrinks the polygon, so the sphere stays
+  // valid; it is refitted after each cut. With side s, its first corner r0 and
+  // h = s . (c - r0), every corner has s . p - s . r0 <= h + |s| radius, and
+  // the test is h < 0 and h^2 > |s|^2 k^2 with k = radius plus a slack of
+  // 1e-12 (|c| + radius + the face's bounding radius) (no square root).
+  Vec3 centre = Vec3::Zero();
+  double reach = 0;  // k
+  auto fit_sphere = [&] {
+    centre = Vec3::Zero();
+    for (const Vec3& p : *cur) centre += p;
+    centre /= static_cast<double>(cur->size());
+    double r2 = 0;
+    for (const Vec3& p : *cur) r2 = std::max(r2, (p - centre).squaredNorm());
+    const double radius = std::sqrt(r2);
+    reach = radius + 1e-12 * (centre.norm() + radius + ref.bounding_radius);
+  };
+  if (!cur->empty()) fit_sphere();
   for (std::size_t i = 0; i < rf.size() && !cur->empty(); ++i) {
     const Vec3& r0 = ref.vertices[rf[i]];
     const Vec3& r1 = ref.vertices[rf[i + 1 == rf.size() ? 0 : i + 1]];
     const Vec3 side = (r1 - r0).cross(rp.normal);  // outward for a CCW face
+    const double h = side.dot(centre - r0);
+    if (h < 0 && h * h > side.squaredNorm() * (reach * reach)) continue;
     const double offset = side.dot(r0);
     // Each corner's distance once; a side that cuts nothing leaves the
     // polygon as it is (the clip would copy it unchanged).
@@ -123,6 +146,7 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
         nc, [&](std::size_t k) -> const Vec3& { return poly[k]; }, [&](std::size_t k) { return dist[k]; }, *nxt,
         nullptr);
     std::swap(cur, nxt);
+    if (!cur->empty()) fit_sphere();
   }
   // Keep the points below the reference plane (within the margin), in place.
   std::vector<Vec3>& pts = *cur;

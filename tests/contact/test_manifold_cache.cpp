@@ -231,8 +231,15 @@ TEST(ManifoldCache, FaceOnFaceAroundTheThresholdMatchesFullScan) {
   for (int k = 0; k < poses; ++k) {
     const ConvexShape& a = *shapes[rng.below(shapes.size())];
     const ConvexShape& b = *shapes[rng.below(shapes.size())];
-    const std::uint32_t fa = static_cast<std::uint32_t>(rng.below(a.face_count()));
-    const std::uint32_t fb = static_cast<std::uint32_t>(rng.below(b.face_count()));
+    // half of the time a cut face (the face with the most corners: polygon on polygon)
+    auto pick = [&](const ConvexShape& s) {
+      std::uint32_t f = static_cast<std::uint32_t>(rng.below(s.face_count()));
+      if (rng.uniform(0, 1) < 0.5)
+        for (std::uint32_t g = 0; g < s.face_count(); ++g)
+          if (s.face(g).size() > s.face(f).size()) f = g;
+      return f;
+    };
+    const std::uint32_t fa = pick(a), fb = pick(b);
     // A's face fa turned to +z, B's face fb to -z, B tilted and spun about z.
     Pose pa, pb;
     pa.rotation = Eigen::Quaterniond::FromTwoVectors(a.face_planes[fa].normal, Vec3::UnitZ()).toRotationMatrix();
