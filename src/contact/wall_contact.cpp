@@ -1,16 +1,17 @@
 #include "polydem/contact/wall_contact.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "polyhedron_clip.hpp"
 
 namespace polydem {
 
-WallContact wall_vertex_contact(const ConvexShape& shape, const Pose& pose, const Plane& wall) {
+namespace {
+
+// All vertices, in index order (the definition).
+WallContact scan_vertices(const ConvexShape& shape, const Pose& pose, const Vec3& nb, double off) {
   WallContact c;
-  // In the body frame: one rotation of the normal instead of one per vertex.
-  const Vec3 nb = pose.direction_to_body(wall.normal);
-  const double off = wall.offset - wall.normal.dot(pose.position);
   c.max_depth = -INFINITY;
   std::uint32_t deepest = 0;
   for (std::uint32_t v = 0; v < shape.vertex_count(); ++v) {
@@ -20,6 +21,62 @@ WallContact wall_vertex_contact(const ConvexShape& shape, const Pose& pose, cons
       if (c.vertex_count < WallContact::kMaxVertices) c.vertices[c.vertex_count] = v, c.depths[c.vertex_count] = d;
       ++c.vertex_count;
     }
+  }
+  c.deepest_point = pose.to_world(shape.vertices[deepest]);
+  return c;
+}
+
+}  // namespace
+
+WallContact wall_vertex_contact(const ConvexShape& shape, const Pose& pose, const Plane& wall, std::uint32_t hint) {
+  // In the body frame: one rotation of the normal instead of one per vertex.
+  const Vec3 nb = pose.direction_to_body(wall.normal);
+  const double off = wall.offset - wall.normal.dot(pose.position);
+  const std::size_t n = shape.vertex_count();
+  constexpr std::size_t kMaxShape = 4096, kMaxVisit = 256;
+  if (n <= 32 || n > kMaxShape || shape.adjacency_offsets.size() != n + 1) return scan_vertices(shape, pose, nb, off);
+  // Walk the vertex graph from the deepest vertex (support along -nb) through
+  // the vertices with depth > -tau. The vertices whose exact depth exceeds
+  // -tau / 2 form a connected set (a half-space of a convex polyhedron) that
+  // holds every vertex of computed depth > 0 and lies inside the walk, since
+  // the depths' rounding (and the shape's convexity tolerance, 1e-12 of its
+  // size) is far below tau; so the walk finds them all. Their
+  // order by index and the first maximum reproduce the scan bit for bit.
+  const std::uint32_t start = shape.support(-nb, hint);
+  const double d0 = off - nb.dot(shape.vertices[start]);
+  if (!(d0 > 0)) return scan_vertices(shape, pose, nb, off);
+  const double tau = 1e-9 * (shape.bounding_radius + std::abs(off));
+  std::uint64_t seen[kMaxShape / 64];
+  std::fill(seen, seen + (n + 63) / 64, 0);
+  std::uint32_t visit[kMaxVisit];
+  std::uint32_t below[kMaxVisit];
+  double below_depth[kMaxVisit];
+  std::size_t head = 0, tail = 0, nb_below = 0;
+  visit[tail++] = start, seen[start >> 6] |= 1ull << (start & 63);
+  while (head < tail) {
+    const std::uint32_t v = visit[head++];
+    const double d = off - nb.dot(shape.vertices[v]);
+    if (d > 0) below[nb_below] = v, below_depth[nb_below] = d, ++nb_below;
+    for (const std::uint32_t w : shape.neighbours(v)) {
+      if (seen[w >> 6] & (1ull << (w & 63))) continue;
+      seen[w >> 6] |= 1ull << (w & 63);
+      if (!(off - nb.dot(shape.vertices[w]) > -tau)) continue;
+      if (tail == kMaxVisit) return scan_vertices(shape, pose, nb, off);
+      visit[tail++] = w;
+    }
+  }
+  // index order (insertion sort: a few dozen vertices)
+  for (std::size_t i = 1; i < nb_below; ++i)
+    for (std::size_t j = i; j > 0 && below[j - 1] > below[j]; --j)
+      std::swap(below[j - 1], below[j]), std::swap(below_depth[j - 1], below_depth[j]);
+  WallContact c;
+  c.max_depth = -INFINITY;
+  std::uint32_t deepest = 0;
+  for (std::size_t i = 0; i < nb_below; ++i) {
+    const double d = below_depth[i];
+    if (d > c.max_depth) c.max_depth = d, deepest = below[i];
+    if (c.vertex_count < WallContact::kMaxVertices) c.vertices[c.vertex_count] = below[i], c.depths[c.vertex_count] = d;
+    ++c.vertex_count;
   }
   c.deepest_point = pose.to_world(shape.vertices[deepest]);
   return c;

@@ -483,7 +483,7 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
       s.count = 0;
       return;
     }
-    const WallContact wc = wall_vertex_contact(shp, pose, plane);
+    const WallContact wc = wall_vertex_contact(shp, pose, plane, lo);
     const int nv = std::min(wc.vertex_count, WallContact::kMaxVertices);
     Vec3 pos[WallContact::kMaxVertices];
     double dep[WallContact::kMaxVertices];

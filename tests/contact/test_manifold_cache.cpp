@@ -10,11 +10,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <vector>
 
 #include "polydem/contact/convex_contact.hpp"
 #include "polydem/contact/manifold.hpp"
+#include "polydem/contact/wall_contact.hpp"
 #include "test_narrow_fixtures.hpp"
 
 namespace polydem {
@@ -323,6 +325,72 @@ TEST(ManifoldCache, NearlyTiedFacesMatchFullScan) {
     }
   }
   EXPECT_GT(differing_choice, 0);  // the hint was wrong at times and was not taken
+}
+
+}  // namespace
+}  // namespace polydem
+
+namespace polydem {
+namespace {
+
+// wall_vertex_contact (the walk from the deepest vertex) against the scan of
+// all vertices in index order, bit for bit: random poses of cut particles
+// (levels 1-3), planes from just touching to deep (the walk's fallback),
+// faces lying flat in the plane (many vertices at depth 0 up to rounding),
+// good and garbage hints.
+TEST(WallVertexContact, WalkMatchesTheScanOfAllVertices) {
+  const Library& lib = Library::get();
+  std::vector<const ConvexShape*> shapes;
+  for (const auto& p : lib.coarse) shapes.push_back(&p.shape);
+  for (const auto& p : lib.fine) shapes.push_back(&p.shape);
+  ParticleSpec spec;
+  spec.sphere = {SphereTessellation::icosphere, 3, SphereFit::inscribed};
+  spec.curved_volume = false;
+  const CutParticle fine3 = ParticleFactory(spec).make(0.01, 3);
+  shapes.push_back(&fine3.shape);
+  Random rng(31);
+  const int poses = testing::kSanitized ? 300 : 4000;
+  int touching = 0, flat = 0, many = 0;
+  for (int k = 0; k < poses; ++k) {
+    const ConvexShape& s = *shapes[rng.below(shapes.size())];
+    Pose pose{random_rotation(rng), Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)) * 0.02};
+    Plane wall{random_unit(rng), 0};
+    if (k % 4 == 1) {  // a face flat on the wall
+      const std::uint32_t f = static_cast<std::uint32_t>(rng.below(s.face_count()));
+      wall.normal = -(pose.rotation * s.face_planes[f].normal);
+    }
+    // the deepest vertex is offset + h below the plane: place the plane by that depth
+    const double h = testing::extent(s, pose.rotation, -wall.normal) - wall.normal.dot(pose.position);
+    const double depth = k % 4 == 1 ? std::pow(10.0, rng.uniform(-16, -3)) * s.bounding_radius
+                                    : rng.uniform(-0.05, 1.2) * s.bounding_radius;
+    wall.offset = -h + depth;
+    const std::uint32_t hint = static_cast<std::uint32_t>(rng.below(s.vertex_count() + 5));
+    const WallContact fast = wall_vertex_contact(s, pose, wall, hint);
+    // the reference scan
+    const Vec3 nb = pose.direction_to_body(wall.normal);
+    const double off = wall.offset - wall.normal.dot(pose.position);
+    double max_depth = -INFINITY;
+    std::uint32_t deepest = 0;
+    std::vector<std::uint32_t> ids;
+    std::vector<double> deps;
+    for (std::uint32_t v = 0; v < s.vertex_count(); ++v) {
+      const double d = off - nb.dot(s.vertices[v]);
+      if (d > max_depth) max_depth = d, deepest = v;
+      if (d > 0) ids.push_back(v), deps.push_back(d);
+    }
+    ASSERT_TRUE(same_bits(fast.max_depth, max_depth)) << "pose " << k;
+    ASSERT_TRUE(same_bits(fast.deepest_point, pose.to_world(s.vertices[deepest]))) << "pose " << k;
+    ASSERT_EQ(fast.vertex_count, static_cast<int>(ids.size())) << "pose " << k;
+    for (std::size_t i = 0; i < std::min<std::size_t>(ids.size(), WallContact::kMaxVertices); ++i) {
+      ASSERT_EQ(fast.vertices[i], ids[i]) << "pose " << k;
+      ASSERT_TRUE(same_bits(fast.depths[i], deps[i])) << "pose " << k;
+    }
+    touching += !ids.empty(), flat += k % 4 == 1 && ids.size() >= 3, many += ids.size() > 64;
+  }
+  EXPECT_GT(touching, poses / 2);
+  EXPECT_GT(flat, poses / 20);
+  EXPECT_GT(many, 0);
+  std::printf("%d poses: %d touching, %d faces flat, %d with more than 64 vertices below\n", poses, touching, flat, many);
 }
 
 }  // namespace

@@ -27,8 +27,12 @@ struct WallContact {
   double section_area = 0.0;
 };
 
-/// Vertex depths only (no clipping): O(vertices), no heap allocation.
-WallContact wall_vertex_contact(const ConvexShape& shape, const Pose& pose, const Plane& wall);
+/// Vertex depths only (no clipping), no heap allocation. The same record as a
+/// scan of all vertices in index order, found by walking the vertex graph
+/// from the deepest vertex (ConvexShape::support from `hint`, e.g. the last
+/// step's deepest vertex): O(vertices below the plane) for larger shapes.
+WallContact wall_vertex_contact(const ConvexShape& shape, const Pose& pose, const Plane& wall,
+                                std::uint32_t hint = 0);
 
 /// Vertex depths and the clipped volume below the plane (double precision,
 /// same clipper as exact_overlap; scratch in ws, no heap allocation once ws
