@@ -1,6 +1,7 @@
 #include "polydem/contact/wall_contact.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "polyhedron_clip.hpp"
@@ -46,17 +47,16 @@ WallContact wall_vertex_contact(const ConvexShape& shape, const Pose& pose, cons
   const double d0 = off - nb.dot(shape.vertices[start]);
   if (!(d0 > 0)) return scan_vertices(shape, pose, nb, off);
   const double tau = 1e-9 * (shape.bounding_radius + std::abs(off));
-  std::uint64_t seen[kMaxShape / 64];
-  std::fill(seen, seen + (n + 63) / 64, 0);
+  const std::size_t words = (n + 63) / 64;
+  std::uint64_t seen[kMaxShape / 64], below[kMaxShape / 64];
+  std::fill(seen, seen + words, 0);
+  std::fill(below, below + words, 0);
   std::uint32_t visit[kMaxVisit];
-  std::uint32_t below[kMaxVisit];
-  double below_depth[kMaxVisit];
-  std::size_t head = 0, tail = 0, nb_below = 0;
+  std::size_t head = 0, tail = 0;
   visit[tail++] = start, seen[start >> 6] |= 1ull << (start & 63);
   while (head < tail) {
     const std::uint32_t v = visit[head++];
-    const double d = off - nb.dot(shape.vertices[v]);
-    if (d > 0) below[nb_below] = v, below_depth[nb_below] = d, ++nb_below;
+    if (off - nb.dot(shape.vertices[v]) > 0) below[v >> 6] |= 1ull << (v & 63);
     for (const std::uint32_t w : shape.neighbours(v)) {
       if (seen[w >> 6] & (1ull << (w & 63))) continue;
       seen[w >> 6] |= 1ull << (w & 63);
@@ -65,19 +65,18 @@ WallContact wall_vertex_contact(const ConvexShape& shape, const Pose& pose, cons
       visit[tail++] = w;
     }
   }
-  // index order (insertion sort: a few dozen vertices)
-  for (std::size_t i = 1; i < nb_below; ++i)
-    for (std::size_t j = i; j > 0 && below[j - 1] > below[j]; --j)
-      std::swap(below[j - 1], below[j]), std::swap(below_depth[j - 1], below_depth[j]);
+  // The vertices below in index order (the bits), their depths as the scan computes them.
   WallContact c;
   c.max_depth = -INFINITY;
   std::uint32_t deepest = 0;
-  for (std::size_t i = 0; i < nb_below; ++i) {
-    const double d = below_depth[i];
-    if (d > c.max_depth) c.max_depth = d, deepest = below[i];
-    if (c.vertex_count < WallContact::kMaxVertices) c.vertices[c.vertex_count] = below[i], c.depths[c.vertex_count] = d;
-    ++c.vertex_count;
-  }
+  for (std::size_t k = 0; k < words; ++k)
+    for (std::uint64_t bits = below[k]; bits; bits &= bits - 1) {
+      const std::uint32_t v = static_cast<std::uint32_t>(64 * k + static_cast<std::size_t>(std::countr_zero(bits)));
+      const double d = off - nb.dot(shape.vertices[v]);
+      if (d > c.max_depth) c.max_depth = d, deepest = v;
+      if (c.vertex_count < WallContact::kMaxVertices) c.vertices[c.vertex_count] = v, c.depths[c.vertex_count] = d;
+      ++c.vertex_count;
+    }
   c.deepest_point = pose.to_world(shape.vertices[deepest]);
   return c;
 }
