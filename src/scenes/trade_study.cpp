@@ -201,17 +201,28 @@ bool read_results(const fs::path& run_dir, StudyRun& r) {
       return static_cast<std::size_t>(it - columns.begin());
     };
     const std::size_t cx = col("shear_displacement_m"), ch = col("vertical_displacement_m");
-    std::vector<double> x, h;
+    const std::size_t ct = col("shear_stress_kpa"), cs = col("plate_stress_kpa");
+    std::vector<double> x, h, tau, sig;
     while (std::getline(s, line)) {
       std::stringstream ss(line);
       std::string c;
       std::vector<double> v;
       while (std::getline(ss, c, ',')) v.push_back(std::strtod(c.c_str(), nullptr));
       if (v.size() != columns.size()) continue;
-      x.push_back(v[cx]);
-      h.push_back(v[ch]);
+      x.push_back(v[cx]), h.push_back(v[ch]), tau.push_back(v[ct]), sig.push_back(v[cs]);
     }
     r.dilation_angle_deg = dilation_angle(x, h);
+    // Mobilised angles: tau over the plate stress of the same row, so that a
+    // servo still short of (or beyond) the target does not enter the ratio;
+    // rows where the plate carries less than half the target are left out.
+    double peak = -INFINITY, tau_end = 0, sig_end = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (sig[i] > 0.5 * sigma) peak = std::max(peak, std::atan2(tau[i], sig[i]) * kDeg);
+      if (!x.empty() && x[i] >= 0.8 * x.back()) tau_end += tau[i], sig_end += sig[i];
+    }
+    r.mobilised_peak_deg = std::isfinite(peak) ? peak : NAN;
+    r.mobilised_residual_deg = sig_end > 0 ? std::atan2(tau_end, sig_end) * kDeg : NAN;
+    r.loading_converged = t.at("loading_converged").get<bool>();
   } catch (const std::exception& e) {
     r.failure = (run_dir / "summary.json").string() + ": unreadable (" + e.what() + ")";
     return false;
@@ -517,7 +528,7 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
       if (opt.progress)
         std::fprintf(stderr, "study: %zu/%zu %s / %s / seed %llu: %s\n", done, jobs.size(), run.knob.c_str(),
                      run.label.c_str(), static_cast<unsigned long long>(run.seed),
-                     run.ok ? (f(run.wall_s, 1) + " s, peak " + f(run.peak_angle_deg, 1) + " deg").c_str()
+                     run.ok ? (f(run.wall_s, 1) + " s, peak " + f(run.mobilised_peak_deg, 1) + " deg").c_str()
                             : run.failure.c_str());
       running.erase(it);
     }
@@ -547,8 +558,9 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
         }
         if (row.particles == 0) row.particles = r->particles;
         wall.push_back(r->wall_s), cpu.push_back(r->cpu_s), rss.push_back(r->peak_rss_mb);
-        ps.push_back(r->particle_steps_per_s), peak.push_back(r->peak_angle_deg);
-        res_.push_back(r->residual_angle_deg), dil.push_back(r->dilation_angle_deg);
+        ps.push_back(r->particle_steps_per_s), peak.push_back(r->mobilised_peak_deg);
+        res_.push_back(r->mobilised_residual_deg), dil.push_back(r->dilation_angle_deg);
+        row.loaded += r->loading_converged;
         en.push_back(r->energy_balance_error);
       }
       row.wall_s = stat(wall), row.cpu_s = stat(cpu), row.peak_rss_mb = stat(rss);
@@ -569,14 +581,14 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
   // tradeoff.csv and runs.csv: every figure; tradeoff.md: the tables.
   {
     std::ostringstream csv;
-    csv << "knob,setting,reference,finest,runs,failed,particles,wall_s,wall_s_sd,cpu_s,peak_rss_mb,"
+    csv << "knob,setting,reference,finest,runs,failed,loaded,particles,wall_s,wall_s_sd,cpu_s,peak_rss_mb,"
            "particle_steps_per_s,peak_angle_deg,peak_angle_sd,residual_angle_deg,residual_angle_sd,"
            "dilation_angle_deg,dilation_angle_sd,energy_balance_error,d_peak_deg,se_peak_deg,d_residual_deg,"
            "se_residual_deg,d_dilation_deg,se_dilation_deg\n";
     csv.precision(6);
     for (const StudyRow& r : res.rows)
       csv << r.knob << ",\"" << r.label << "\"," << r.reference << "," << r.finest << "," << r.runs << ","
-          << r.failed << "," << r.particles << "," << r.wall_s.mean << "," << r.wall_s.sd << "," << r.cpu_s.mean
+          << r.failed << "," << r.loaded << "," << r.particles << "," << r.wall_s.mean << "," << r.wall_s.sd << "," << r.cpu_s.mean
           << "," << r.peak_rss_mb.mean << "," << r.particle_steps_per_s.mean << "," << r.peak.mean << ","
           << r.peak.sd << "," << r.residual.mean << "," << r.residual.sd << "," << r.dilation.mean << ","
           << r.dilation.sd << "," << r.energy.mean << "," << r.d_peak << "," << r.se_peak << "," << r.d_residual
@@ -589,12 +601,14 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
   {
     std::ostringstream csv;
     csv << "knob,setting,seed,ok,particles,dt_s,steps,library_wall_s,wall_s,cpu_s,peak_rss_mb,"
-           "particle_steps_per_s,peak_angle_deg,residual_angle_deg,dilation_angle_deg,energy_balance_error,failure\n";
+           "particle_steps_per_s,loading_converged,peak_angle_deg,residual_angle_deg,mobilised_peak_deg,"
+           "mobilised_residual_deg,dilation_angle_deg,energy_balance_error,failure\n";
     csv.precision(6);
     for (const StudyRun& r : res.runs)
       csv << r.knob << ",\"" << r.label << "\"," << r.seed << "," << r.ok << "," << r.particles << "," << r.dt << ","
           << r.steps << "," << r.library_wall_s << "," << r.wall_s << "," << r.cpu_s << "," << r.peak_rss_mb << ","
-          << r.particle_steps_per_s << "," << r.peak_angle_deg << "," << r.residual_angle_deg << ","
+          << r.particle_steps_per_s << "," << r.loading_converged << "," << r.peak_angle_deg << ","
+          << r.residual_angle_deg << "," << r.mobilised_peak_deg << "," << r.mobilised_residual_deg << ","
           << r.dilation_angle_deg << "," << r.energy_balance_error << ",\"" << r.failure << "\"\n";
     AtomicFile file(out / "runs.csv");
     file.stream() << csv.str();
@@ -607,21 +621,23 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
   for (std::uint64_t s : spec.seeds) md << " " << s;
   md << "; " << opt.jobs << " runs side by side. Angles in degrees as mean ± seed-to-seed standard deviation; "
      << "Δ: difference of the means from the knob's finest setting (marked *), with its standard error "
-     << "sqrt(sd²/n + sd_f²/n_f) in brackets. Cost: polyshear's wall time, CPU time, peak memory, particle-steps "
-     << "per wall second.\n";
+     << "sqrt(sd²/n + sd_f²/n_f) in brackets. Peak and residual φ: mobilised friction angles, atan(τ / σ) with σ "
+     << "the plate stress of the same row (residual: the last 20 % of the displacement); dilation ψ: the steepest "
+     << "rise of the plate over 10 % of the displacement. Loaded: runs whose servo met its tolerance before "
+     << "shearing. Cost: polyshear's wall time, CPU time, peak memory, particle-steps per wall second.\n";
   for (const StudyKnob& k : spec.knobs) {
     if (!opt.only.empty() && std::find(opt.only.begin(), opt.only.end(), k.name) == opt.only.end()) continue;
     md << "\n## " << k.name << "\n\n"
-       << "| setting | particles | wall [s] | CPU [s] | memory [MB] | particle-steps/s | peak φ | residual φ | "
-          "dilation ψ | energy error | Δ peak | Δ residual | Δ dilation |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       << "| setting | particles | loaded | wall [s] | CPU [s] | memory [MB] | particle-steps/s | peak φ | "
+          "residual φ | dilation ψ | energy error | Δ peak | Δ residual | Δ dilation |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     Plot plot{k.name + ": cost vs difference from the finest setting", "wall time per run [s]",
               "|peak friction angle - finest| [deg]", {}};
     for (const StudyRow& r : res.rows) {
       if (r.knob != k.name) continue;
       md << "| " << r.label << (r.finest ? " *" : "") << (r.reference ? " (reference)" : "");
       if (r.failed) md << " (" << r.failed << " of " << r.runs << " failed)";
-      md << " | " << r.particles << " | " << pm(r.wall_s, 1) << " | " << f(r.cpu_s.mean, 1) << " | "
+      md << " | " << r.particles << " | " << r.loaded << "/" << r.runs - r.failed << " | " << pm(r.wall_s, 1) << " | " << f(r.cpu_s.mean, 1) << " | "
          << f(r.peak_rss_mb.mean, 0) << " | " << g(r.particle_steps_per_s.mean) << " | " << pm(r.peak, 1) << " | "
          << pm(r.residual, 1) << " | " << pm(r.dilation, 1) << " | " << g(r.energy.mean) << " | "
          << (r.finest ? "-" : f(r.d_peak, 1) + " (" + f(r.se_peak, 1) + ")") << " | "

@@ -55,9 +55,10 @@ grep -q '"time.safety=0.2"' "$work/out/runs/time_step/0.2/seed-3/run/summary.jso
 grep -q '"representation": "clump"' "$work/out/runs/particles/clump_2/seed-3/run/summary.json" ||
   { echo "the clump run did not run clumps"; exit 1; }
 grep -q '"packing.seed=3"' "$work/out/runs/reference/seed-3/run/summary.json" || { echo "seed not passed"; exit 1; }
-# Peak angle = atan(tau_peak / sigma) from each summary, against runs.csv.
+# Peak angle = atan(tau_peak / sigma) from each summary, and the mobilised
+# peak from each series, against runs.csv.
 field() { sed -n "s/.*\"$2\": \([-0-9.e+]*\).*/\1/p" "$1" | head -1; }
-while IFS=, read -r knob setting seed ok particles dt steps lib wall cpu rss ps peak rest; do
+while IFS=, read -r knob setting seed ok particles dt steps lib wall cpu rss ps loaded peak res mpeak rest; do
   [[ $knob == knob ]] && continue
   dir=$work/out/runs/reference/seed-3
   [[ $knob == "time step" ]] && dir=$work/out/runs/time_step/0.2/seed-3
@@ -67,6 +68,13 @@ while IFS=, read -r knob setting seed ok particles dt steps lib wall cpu rss ps 
   diff=$(echo "d = $peak - $expect; if (d < 0) d = -d; d < 0.0001" | bc -l)
   echo "$knob / $setting: peak angle $peak deg, atan(tau/sigma) = $expect"
   [[ $diff == 1 ]] || { echo "peak angle of $knob / $setting does not follow from its summary"; exit 1; }
+  # Mobilised peak: max atan(tau / sigma_plate) over the rows of the series
+  # (columns 3 and 4) where the plate carries more than half the target.
+  mob=$(awk -F, 'NR > 1 && $4 > 50 { a = atan2($3, $4) * 45 / atan2(1, 1); if (!n++ || a > m) m = a } END { printf "%.9f", m }' \
+        "$dir/run/stress_100kpa.csv")
+  diff=$(echo "d = $mpeak - $mob; if (d < 0) d = -d; d < 0.0001" | bc -l)
+  echo "  mobilised peak $mpeak deg, from the series $mob"
+  [[ $diff == 1 ]] || { echo "mobilised peak of $knob / $setting does not follow from its series"; exit 1; }
   [[ $ok == 1 ]] || { echo "$knob / $setting failed"; exit 1; }
 done < "$work/out/runs.csv"
 # A second invocation reuses every run.

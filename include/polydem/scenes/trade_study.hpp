@@ -66,8 +66,13 @@ struct StudyRun {
   double particle_steps_per_s = 0;   ///< over loading and shearing, per wall second
   std::int64_t steps = 0;
   double dt = 0;                     ///< [s]
-  double peak_angle_deg = 0;         ///< atan(tau_peak / sigma_n)
+  bool loading_converged = false;    ///< the servo met its tolerance before shearing
+  double peak_angle_deg = 0;         ///< atan(tau_peak / sigma_n), sigma_n the target (summary.json)
   double residual_angle_deg = 0;     ///< atan(tau_residual / sigma_n)
+  /// The same from the series, row by row against the plate stress of the row:
+  /// max atan(tau / sigma_plate) over rows with sigma_plate > sigma_n / 2, and
+  /// atan(sum tau / sum sigma_plate) over the last 20 % of the displacement.
+  double mobilised_peak_deg = 0, mobilised_residual_deg = 0;
   double dilation_angle_deg = 0;     ///< steepest rise of the plate, atan(dh / dx), over 10 % of the displacement
   double energy_balance_error = 0;
 };
@@ -81,8 +86,9 @@ struct StudyStat {
 struct StudyRow {
   std::string knob, label;
   bool reference = false, finest = false;
-  int runs = 0, failed = 0;
+  int runs = 0, failed = 0, loaded = 0;  ///< runs, failed runs, runs whose loading converged
   std::size_t particles = 0;  ///< of the first seed
+  /// peak and residual: the mobilised angles (StudyRun::mobilised_*).
   StudyStat wall_s, cpu_s, peak_rss_mb, particle_steps_per_s, peak, residual, dilation, energy;
   /// Mean difference from the knob's finest setting, and its standard error
   /// sqrt(sd^2 / n + sd_f^2 / n_f): a difference well inside ~2 standard
