@@ -1,5 +1,9 @@
 #include "polydem/scenes/shear_box.hpp"
 
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
 namespace polydem {
 
 namespace {
@@ -21,6 +25,36 @@ std::array<Wall, 4> upper_sides(const ShearBox& b, double top, double friction, 
   return w;
 }
 
+/// Over the rectangle `r` (its u, v extents, plane excluded)?
+bool over(const Wall& r, const Vec3& p) {
+  const Vec3 d = p - r.centre;
+  return std::abs(d.dot(r.u)) <= r.half_u && std::abs(d.dot(r.v)) <= r.half_v;
+}
+
+/// Deepest point [m] of body b behind the plane of `fresh` that is over
+/// `fresh` but not over `old` (same plane); 0 when none or when the body's
+/// centre is behind the plane (the wall does not act on it).
+double depth_in_added_part(const World& w, std::uint32_t b, const Wall& old, const Wall& fresh) {
+  const Pose pose = w.pose(b);
+  if (fresh.normal.dot(pose.position - fresh.centre) <= 0) return 0;
+  double deepest = 0;
+  auto take = [&](const Vec3& p) {
+    const double d = -fresh.normal.dot(p - fresh.centre);
+    if (d > deepest && over(fresh, p) && !over(old, p)) deepest = d;
+  };
+  const double s = w.scale(b);
+  switch (w.shape_kind(b)) {
+    case ShapeKind::sphere: take(pose.position - w.sphere_radius(b) * fresh.normal); break;
+    case ShapeKind::clump:
+      for (const ClumpMember& m : w.clump_members(b)) take(pose.to_world(s * m.centre) - s * m.radius * fresh.normal);
+      break;
+    case ShapeKind::polyhedron:
+      for (const Vec3& v : w.shape(w.shape_of(b)).vertices) take(pose.to_world(s * v));
+      break;
+  }
+  return deepest;
+}
+
 }  // namespace
 
 ShearBoxWalls add_shear_box(World& world, const ShearBox& box, double top, double wall_friction, double overlap) {
@@ -37,10 +71,29 @@ ShearBoxWalls add_shear_box(World& world, const ShearBox& box, double top, doubl
   return w;
 }
 
+double preparation_wall_top(const ShearBox& box, double column) { return column + 1e3 * box.height(); }
+
 void set_upper_wall_top(World& world, ShearBoxWalls& walls, const ShearBox& box, double top) {
+  const auto fresh_walls = upper_sides(box, top, 0, walls.overlap);
+  if (top > walls.top) {
+    for (int i = 0; i < 4; ++i) {
+      const Wall& wall = world.wall(walls.upper[i]);
+      const Wall& fresh = fresh_walls[i];
+      for (std::uint32_t b = 0; b < world.body_count(); ++b) {
+        const double deepest = depth_in_added_part(world, b, wall, fresh);
+        if (deepest > 0) {
+          std::ostringstream os;
+          os << "raising the upper side walls from " << walls.top << " m to " << top << " m would put wall "
+             << walls.upper[i] << " " << deepest << " m into body " << b
+             << " (it is above the old top, across the wall's plane)";
+          throw std::runtime_error(os.str());
+        }
+      }
+    }
+  }
   for (int i = 0; i < 4; ++i) {
     Wall& wall = world.wall(walls.upper[i]);
-    const auto fresh = upper_sides(box, top, wall.friction, walls.overlap)[i];
+    const Wall& fresh = fresh_walls[i];
     wall.centre.z() = fresh.centre.z();
     wall.half_v = fresh.half_v;
     wall.half_u = fresh.half_u;

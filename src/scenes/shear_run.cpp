@@ -405,7 +405,9 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     r.warnings.push_back(os.str());
   }
   if (spec.write_vtk)
-    write_world_vtp(sample.world, spec.box, sample.walls.top, 0, (fs::path(opt.out_dir) / "prepared.vtp").string());
+    // The preparation walls reach far higher (preparation_wall_top); drawn up to d_max above the sample.
+    write_world_vtp(sample.world, spec.box, std::min(sample.walls.top, sample.height + sample.d_max), 0,
+                    (fs::path(opt.out_dir) / "prepared.vtp").string());
 
   // Independent normal stresses run side by side, one engine thread each, when
   // the scene has threads to spare; each result depends only on its stress.

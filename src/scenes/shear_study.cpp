@@ -157,7 +157,9 @@ PreparedSample prepare_sample(const ShearTestSpec& spec, const ParticleLibrary& 
 
   World& w = out.world;
   w.set_settings(stage_settings(spec, spec.growth_damping, 0));
-  out.walls = add_shear_box(w, box, column, spec.box_friction.walls, out.d_max);
+  // The upper sides reach far above the column: a particle thrown up during
+  // growth must not leave the box over them (docs/stability.md).
+  out.walls = add_shear_box(w, box, preparation_wall_top(box, column), spec.box_friction.walls, out.d_max);
   const double rho = spec.material.density;
   for (const PlacedBody& b : placement.bodies) {
     const LibraryParticle& p = lib.particles[b.index];
@@ -317,7 +319,11 @@ void begin_shear(const ShearTestSpec& spec, const PreparedSample& sample, Stress
   r.height_after_loading = run.plate_z0;
   r.void_ratio_after_loading = box.length * box.width * run.plate_z0 / sample.solid_volume - 1;
   const double top = run.plate_z0 + std::max(sample.d_max, 0.25 * (run.plate_z0 - box.lower_height));
-  set_upper_wall_top(w, run.walls, box, top);
+  try {
+    set_upper_wall_top(w, run.walls, box, top);
+  } catch (const std::runtime_error& e) {
+    throw StageBlowUp(std::string("stage shear: ") + e.what());
+  }
   r.upper_box_height = top - box.lower_height - box.gap;
   w.set_settings(stage_settings(spec, spec.shear_damping, sample.dt));
   r.shear_rate = shear_rate_for(spec, sample, run.plate_z0);

@@ -32,7 +32,21 @@ struct ShearBoxWalls {
 ShearBoxWalls add_shear_box(World& world, const ShearBox& box, double top, double wall_friction,
                             double overlap = 0);
 
+/// Top [m] of the upper side walls while the sample is made (placement,
+/// growth, settling, loading): 1000 box heights above the placement column
+/// `column` [m], far above anything a particle reaches. A side wall is a
+/// one-sided rectangle that pushes only the vertices over it: a particle that
+/// flies over its top and comes down across its plane (or that a later,
+/// higher top covers) would be met metres deep, or leave the box. The shear
+/// stage lowers the top to the loaded sample.
+double preparation_wall_top(const ShearBox& box, double column);
+
 /// Moves the top of the upper side walls to `top` [m] (between steps).
+/// Throws std::runtime_error, changing nothing, where a raised top would put
+/// a wall into a particle: a vertex (sphere, clump member: its point nearest
+/// the wall) of a body whose centre is inside the box, behind a wall's plane
+/// and over the part of the wall that the new top adds. The message names the
+/// body, the wall and the depth.
 void set_upper_wall_top(World& world, ShearBoxWalls& walls, const ShearBox& box, double top);
 
 /// Adds the plate at height z [m], facing down, covering L x W, with `friction`.
