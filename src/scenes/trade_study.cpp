@@ -631,7 +631,7 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
        << "| setting | particles | loaded | wall [s] | CPU [s] | memory [MB] | particle-steps/s | peak φ | "
           "residual φ | dilation ψ | energy error | Δ peak | Δ residual | Δ dilation |\n"
        << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    Plot plot{k.name + ": cost vs difference from the finest setting", "wall time per run [s]",
+    Plot plot{k.name + ": cost vs difference from the finest setting", "CPU time per run [s]",
               "|peak friction angle - finest| [deg]", {}};
     for (const StudyRow& r : res.rows) {
       if (r.knob != k.name) continue;
@@ -643,7 +643,7 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
          << (r.finest ? "-" : f(r.d_peak, 1) + " (" + f(r.se_peak, 1) + ")") << " | "
          << (r.finest ? "-" : f(r.d_residual, 1) + " (" + f(r.se_residual, 1) + ")") << " | "
          << (r.finest ? "-" : f(r.d_dilation, 1) + " (" + f(r.se_dilation, 1) + ")") << " |\n";
-      PlotSeries pt{r.label, {r.wall_s.mean}, {std::fabs(r.d_peak)}, true, false};
+      PlotSeries pt{r.label, {r.cpu_s.mean}, {std::fabs(r.d_peak)}, true, false};
       if (r.finest) pt.y = {0.0};
       plot.series.push_back(pt);
     }
