@@ -465,11 +465,14 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
 
   // Reuse finished runs; run the rest, opt.jobs at a time.
   std::vector<Job*> todo;
+  // A run with a summary is finished, also when a stress failed in it (the
+  // failure is its result); one without (killed, crashed) runs again.
   for (Job& j : jobs) {
     const fs::path d(j.run.dir);
-    if (load_cost(d / "cost.json", j.run)) {
+    if (fs::exists(d / "run" / "summary.json")) {
+      if (!load_cost(d / "cost.json", j.run)) j.run.wall_s = j.run.cpu_s = j.run.peak_rss_mb = NAN;
       j.run.ok = read_results(d / "run", j.run);
-      if (j.run.ok || fs::exists(d / "run" / "summary.json")) continue;
+      continue;
     }
     todo.push_back(&j);
   }
@@ -510,7 +513,8 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
     StudyRun& run = it->job->run;
     const std::string log = (fs::path(run.dir) / "log.txt").string();
     bool finished = false;
-    if (!succeeded(fin)) {
+    const bool summary = it->stage == 1 && fs::exists(fs::path(run.dir) / "run" / "summary.json");
+    if (!succeeded(fin) && !summary) {
       run.failure = (it->stage == 0 ? "polygen " : "polyshear ") + how_it_ended(fin) + " (" + log + ")";
       finished = true;
     } else if (it->stage == 0) {
