@@ -141,11 +141,11 @@ void World::restore(std::span<const std::byte> bytes) {
   rd.pod(n);
   if (n > bytes.size()) throw std::invalid_argument("World::restore: corrupt buffer");
   w->shapes.resize(n);
-  for (auto& s : w->shapes) shape_io(rd, s), s.compute_normal_radius();  // derived, not stored
+  for (auto& s : w->shapes) shape_io(rd, s), s.compute_normal_data();  // derived, not stored
   rd.pod(n);
   if (n > bytes.size()) throw std::invalid_argument("World::restore: corrupt buffer");
   w->scaled_shapes.resize(n);
-  for (auto& s : w->scaled_shapes) shape_io(rd, s), s.compute_normal_radius();
+  for (auto& s : w->scaled_shapes) shape_io(rd, s), s.compute_normal_data();
   if (rd.at != bytes.size()) throw std::invalid_argument("World::restore: trailing bytes (not a saved World)");
   impl_ = std::move(w);
 }

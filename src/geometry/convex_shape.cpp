@@ -7,8 +7,11 @@
 
 namespace polydem {
 
-void ConvexShape::compute_normal_radius() {
+void ConvexShape::compute_normal_data() {
   const std::size_t nf = face_planes.size();
+  normal_soa.resize(3 * nf);
+  for (std::size_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) normal_soa[k * nf + f] = face_planes[f].normal[k];
   // Nearest other normal of each face: a sweep over the normals sorted by x,
   // stopping once the x gap alone exceeds the nearest distance found.
   std::vector<std::uint32_t> order(nf);
@@ -55,7 +58,7 @@ void ConvexShape::finalize() {
     for (std::uint32_t v : fv) off = std::max(off, face_planes[f].normal.dot(vertices[v]));
     face_planes[f].offset = off;
   }
-  compute_normal_radius();
+  compute_normal_data();
   // Vertex adjacency from face edges (each undirected edge once per side).
   std::vector<std::vector<std::uint32_t>> nbr(vertices.size());
   for (std::size_t f = 0; f < nf; ++f) {

@@ -29,6 +29,9 @@ struct ConvexShape {
   /// A unit direction d with |d - n_f| < normal_radius[f] has f as its unique
   /// most aligned face. Derived from face_planes by finalize().
   std::vector<double> normal_radius;
+  /// The face normals as structure of arrays: x of all faces, then y, then z
+  /// (3 x faces values; for vectorised scans). Derived by finalize().
+  std::vector<double> normal_soa;
   /// max |v| over the vertices: radius of the body-frame bounding sphere [m].
   double bounding_radius = 0.0;
 
@@ -51,8 +54,9 @@ struct ConvexShape {
   /// Recomputes face planes, normal radii, adjacency and bounding radius from
   /// vertices and faces.
   void finalize();
-  /// Recomputes normal_radius from face_planes alone (O(F log F) typical).
-  void compute_normal_radius();
+  /// Recomputes normal_radius and normal_soa from face_planes alone
+  /// (O(F log F) typical).
+  void compute_normal_data();
 
   /// Closed, convex, outward-oriented and finite, within `tolerance` relative
   /// to the bounding radius. On failure returns false and describes why in `why`.
