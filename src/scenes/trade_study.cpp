@@ -290,6 +290,27 @@ std::vector<std::string> polyshear_argv(const TradeStudySpec& spec, const TradeS
   return a;
 }
 
+/// What a run was made with (both command lines, without the programs'
+/// folder), kept in its directory: a run is reused only for the same options.
+std::string command_text(const TradeStudySpec& spec, const TradeStudyOptions& opt, const Job& job) {
+  const fs::path d(job.run.dir);
+  std::ostringstream os;
+  for (const auto& argv : {polygen_argv(spec, opt, job, d / "library.polylib"),
+                           polyshear_argv(spec, opt, job, d / "library.polylib", d / "run")}) {
+    os << fs::path(argv[0]).filename().string();
+    for (std::size_t i = 1; i < argv.size(); ++i) os << " '" << argv[i] << "'";
+    os << "\n";
+  }
+  return os.str();
+}
+
+std::string file_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
 // ---------------------------------------------------------------- summary
 
 StudyStat stat(const std::vector<double>& v) {
@@ -469,7 +490,8 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
   // failure is its result); one without (killed, crashed) runs again.
   for (Job& j : jobs) {
     const fs::path d(j.run.dir);
-    if (fs::exists(d / "run" / "summary.json")) {
+    const bool same = !fs::exists(d / "command.txt") || file_text(d / "command.txt") == command_text(spec, opt, j);
+    if (same && fs::exists(d / "run" / "summary.json")) {
       if (!load_cost(d / "cost.json", j.run)) j.run.wall_s = j.run.cpu_s = j.run.peak_rss_mb = NAN;
       j.run.ok = read_results(d / "run", j.run);
       continue;
@@ -486,6 +508,10 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
       fs::create_directories(d);
       fs::remove(log);
       fs::remove(d / "library.polylib");
+      fs::remove_all(d / "run");
+      AtomicFile command(d / "command.txt");
+      command.stream() << command_text(spec, opt, j);
+      command.commit();
       r.child = spawn(polygen_argv(spec, opt, j, d / "library.polylib"), log.string());
     } else {
       r.child = spawn(polyshear_argv(spec, opt, j, d / "library.polylib", d / "run"), log.string());

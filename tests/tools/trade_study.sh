@@ -83,6 +83,14 @@ start=$(date +%s)
 "$bin/polyshear" study "$work/study.toml" -o "$work/out" -q
 cmp "$work/first.csv" "$work/out/tradeoff.csv" || { echo "rerun changed the table"; exit 1; }
 (( $(date +%s) - start < 20 )) || { echo "rerun did not reuse the runs"; exit 1; }
+# A setting whose options change runs again; the others are reused.
+before=$(stat -c %Y "$work/out/runs/reference/seed-3/run/summary.json")
+sed -i 's/"time.safety" = 0.2/"time.safety" = 0.3/' "$work/study.toml"
+"$bin/polyshear" study "$work/study.toml" -o "$work/out" -q
+grep -q '"time.safety=0.3"' "$work/out/runs/time_step/0.2/seed-3/run/summary.json" ||
+  { echo "the changed setting was not run again"; exit 1; }
+[[ $(stat -c %Y "$work/out/runs/reference/seed-3/run/summary.json") == "$before" ]] ||
+  { echo "the unchanged reference was run again"; exit 1; }
 # Bad study files: exit 2, the key named.
 sed 's/^seeds = .*/seeds = []/' "$work/study.toml" > "$work/bad.toml"
 set +e
