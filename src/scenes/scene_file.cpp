@@ -1,4 +1,3 @@
-#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <vector>
 
 #include "polydem/scenes/shear_test_spec.hpp"
+#include "toml_file.hpp"
 
 namespace polydem {
 namespace {
@@ -135,15 +135,7 @@ void apply_overrides(toml::table& root, const std::vector<std::string>& override
 }  // namespace
 
 ShearTestSpec read_shear_test_spec(const std::string& path, const std::vector<std::string>& overrides) {
-  if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument(path + ": cannot open the scene file");
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << path << ":" << e.source().begin.line << ": " << e.description();
-    throw std::invalid_argument(os.str());
-  }
+  toml::table root = parse_toml_file(path, "scene");
   apply_overrides(root, overrides);
   const Reader r(path);
   r.check_keys(root, "", {"library", "box", "material", "contact", "test", "packing", "growth", "loading", "shear",

@@ -6,7 +6,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <toml++/toml.h>
 
 #include <algorithm>
 #include <charconv>
@@ -24,6 +23,7 @@
 
 #include "polydem/io/atomic_file.hpp"
 #include "polydem/io/svg_plot.hpp"
+#include "toml_file.hpp"
 
 extern char** environ;
 
@@ -355,15 +355,7 @@ std::string g(double x) {
 // ---------------------------------------------------------------- reading
 
 TradeStudySpec read_trade_study(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw std::invalid_argument(path + ": cannot open the study file");
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << path << ":" << e.source().begin.line << ": " << e.description();
-    throw std::invalid_argument(os.str());
-  }
+  toml::table root = parse_toml_file(path, "study");
   const auto fail = [&](const std::string& key, const std::string& what) {
     throw std::invalid_argument(path + ": " + key + ": " + what);
   };

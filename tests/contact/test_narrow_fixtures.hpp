@@ -9,8 +9,11 @@
 #include "polydem/contact/support.hpp"
 #include "polydem/geometry/cut_particle.hpp"
 #include "polydem/util/random.hpp"
+#include "../sanitized.hpp"
 
 namespace polydem::testing {
+
+using ::kSanitized;
 
 inline ConvexShape box_shape(const Vec3& half) {
   std::vector<Vec3> p;
@@ -87,17 +90,6 @@ inline int env_count(const char* name, int fallback) {
   return v ? std::atoi(v) : fallback;
 }
 
-#if defined(__SANITIZE_ADDRESS__)
-inline constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-inline constexpr bool kSanitized = true;
-#else
-inline constexpr bool kSanitized = false;
-#endif
-#else
-inline constexpr bool kSanitized = false;
-#endif
 
 /// Pair count of an oracle test: the environment variable `name` if set,
 /// else `release`, or `sanitized` in AddressSanitizer builds (an order of

@@ -13,22 +13,12 @@
 #include <vector>
 
 #include "dyn_fixtures.hpp"
+#include "../sanitized.hpp"
 
 using namespace polydem;
 
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kEps = 2.220446049250313e-16;

@@ -25,6 +25,7 @@
 
 #include "polydem/geometry/curved_body.hpp"
 #include "polydem/geometry/cut_particle.hpp"
+#include "../sanitized.hpp"
 
 using namespace polydem;
 
@@ -32,17 +33,6 @@ namespace {
 
 constexpr double kSnapSlack = 1e-8;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
 /// The coarse and the fine icosphere level (642 and 10242 vertices; 2562
 /// under sanitizers, where exact arithmetic is ~10x slower).
 constexpr int kCoarse = 3;
