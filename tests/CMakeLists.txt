@@ -59,7 +59,5 @@ add_test(NAME trade_study_runs_and_reuses
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/trade_study.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(trade_study_runs_and_reuses PROPERTIES LABELS tools TIMEOUT 600)
 
-# The paper's finding: spheres shear weaker than polyhedra of the same gradation.
-add_test(NAME paper_finding_spheres_weaker
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/paper_finding.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(paper_finding_spheres_weaker PROPERTIES LABELS "tools;slow" TIMEOUT 1800)
+# The paper's finding (spheres shear weaker than polyhedra) is a measurement,
+# not a test: scripts/paper-finding runs it (docs/tradeoff.md, Representation).
