@@ -52,8 +52,9 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
   ContactManifold m;
   m.normal = m.reference_normal = contact.normal;
   auto single = [&] {
-    m.count = 1;
+    m.count = m.kept = 1;
     m.points[0] = {0.5 * (contact.point_a + contact.point_b), -contact.distance, contact.normal, kSingleFeature};
+    ws.manifold_points.assign(1, m.points[0]);
     m.clipped = false;
     return m;
   };
@@ -191,13 +192,18 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
   std::vector<Vec3>& pts = *cur;
   depth.clear();
   int n = 0;
+  // A corner that lies on a side plane to rounding is clipped into two
+  // crossings at the same place, or kept as one, as the poses round: corners
+  // within 1e-9 of the face's size of the previous kept one are one point.
+  const double merge2 = 1e-18 * ref.bounding_radius * ref.bounding_radius;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const double d = rp.offset - rp.normal.dot(pts[i]);
-    if (d >= -settings.margin) pts[n] = pts[i], (*lab)[n] = (*lab)[i], depth.push_back(d), ++n;
+    if (d < -settings.margin) continue;
+    if (n > 0 && (pts[i] - pts[n - 1]).squaredNorm() <= merge2) continue;
+    pts[n] = pts[i], (*lab)[n] = (*lab)[i], depth.push_back(d), ++n;
   }
+  if (n > 1 && (pts[n - 1] - pts[0]).squaredNorm() <= merge2) --n, depth.pop_back();
   if (n == 0) return single();
-  int pick[4];
-  const int count = reduce_to_four(pts.data(), depth.data(), n, rp.normal, pick);
   // The depth gradient of each point (ManifoldPoint::direction): the point is
   // the intersection of the incident face's plane (on I) and the planes of
   // its two labels (incident edges: the plane through the edge normal to the
@@ -217,11 +223,11 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
     return true;
   };
   const double sign_b = m.reference_on_a ? 1.0 : -1.0;  // I is B when the reference is on A
-  m.count = count;
   m.clipped = true;
   m.reference_normal = sign_b * (pr.rotation * rp.normal);
-  for (int k = 0; k < count; ++k) {
-    const std::uint32_t l = (*lab)[pick[k]];
+  ws.manifold_points.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const std::uint32_t l = (*lab)[k];
     Vec3 n1, n2;
     const bool i1 = plane_of(l >> 16, n1), i2 = plane_of(l & 0xFFFFu, n2);
     const Vec3& n0 = inc_normal;
@@ -234,13 +240,17 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
       if (i1) dir += (nr.dot(c20) / det) * n1;
       if (i2) dir += (nr.dot(c01) / det) * n2;
     }
-    ManifoldPoint& mp = m.points[k];
-    mp.position = pr.to_world(pts[pick[k]]);
-    mp.depth = depth[pick[k]];
+    ManifoldPoint& mp = ws.manifold_points[static_cast<std::size_t>(k)];
+    mp.position = pr.to_world(pts[k]);
+    mp.depth = depth[k];
     mp.direction = sign_b * (pr.rotation * dir);
     mp.feature = (std::uint64_t{m.reference_on_a} << 62) | (std::uint64_t{m.reference_face & 0x7FFFu} << 47) |
                  (std::uint64_t{m.incident_face & 0x7FFFu} << 32) | l;
   }
+  m.kept = n;
+  int pick[4];
+  m.count = reduce_to_four(pts.data(), depth.data(), n, rp.normal, pick);
+  for (int k = 0; k < m.count; ++k) m.points[k] = ws.manifold_points[static_cast<std::size_t>(pick[k])];
   return m;
 }
 

@@ -13,7 +13,11 @@
 // a point at zero depth (it enters and leaves continuously). Each F_i acts
 // along its point's depth gradient, so the force and torque are the exact
 // gradient of E while the point set stays the same (docs/contact-laws.md says
-// what a change of the set costs).
+// what a change of the set costs). Against a wall the energy takes every
+// point the manifold kept (or every vertex below a plane), and the four of
+// the reduction carry the tangential springs: the choice of four among a
+// face's many corners changes with the rounding of the poses, and with it an
+// energy of the four alone (docs/dynamics.md, "Contacts").
 // Normal, viscous: c_i = w_i c along the contact normal, w_i = F_i / sum F.
 // Tangential: the shear displacement u_i per point (LAMMPS-style history),
 // rotated into the current tangent plane; f_i = -ks_i u_i capped at mu F_n,i;
@@ -59,15 +63,7 @@ struct Kin {
 };
 
 /// A point found by the narrowphase this step.
-struct Candidate {
-  Vec3 pos;
-  Vec3 n;        ///< contact normal (unit, a to b): dashpot and tangent plane
-  Vec3 dir;      ///< depth gradient: the elastic force on b is elastic * dir
-  double depth;  ///< this point's depth [m]
-  double elastic = 0;  ///< elastic force magnitude [N] (set by the law)
-  double weight = 1;   ///< share of the contact's dashpot
-  std::uint64_t feature;
-};
+using Candidate = LawPoint;
 
 struct LawParams {
   double kn, ks, mu, c;  ///< c: viscous coefficient of the whole contact [N s/m]
@@ -100,18 +96,19 @@ double elastic_forces(Candidate* cand, int n, double kn, Sharing sharing, double
     return 0;
   }
   // r_i = d_i / d_max in [0, 1]: S = d_max^q sum r^q, F_i = kn d_max (sum r^q)^(2/q - 1) r_i^(q - 1)
-  double r7[PairSlot::kMaxPoints], sum = 0, sum6 = 0, sum7 = 0;
+  // (any number of points: cand[i].elastic holds r_i^(q-1) until scaled)
+  double sum = 0, sum6 = 0, sum7 = 0;
   for (int i = 0; i < n; ++i) {
     const double r = std::max(cand[i].depth, 0.0) / dm;
     const double r2 = r * r, r4 = r2 * r2;
-    r7[i] = r4 * r2 * r;
-    sum += r4 * r4, sum6 += r4 * r2, sum7 += r7[i];
+    cand[i].elastic = r4 * r2 * r;
+    sum += r4 * r4, sum6 += r4 * r2, sum7 += cand[i].elastic;
   }
   const double g = std::pow(sum, 2.0 / kManifoldQ - 1.0);
   // sum_ij H_ij / kn = (2 - q) S^(2/q - 2) (sum r^(q-1))^2 + (q - 1) S^(2/q - 1) sum r^(q-2)
   stiffness = kn * ((2 - kManifoldQ) * g / sum * sum7 * sum7 + (kManifoldQ - 1) * g * sum6);
   double total = 0;
-  for (int i = 0; i < n; ++i) cand[i].elastic = kn * dm * g * r7[i], total += cand[i].elastic;
+  for (int i = 0; i < n; ++i) cand[i].elastic *= kn * dm * g, total += cand[i].elastic;
   for (int i = 0; i < n; ++i) cand[i].weight = total > 0 ? cand[i].elastic / total : 0;
   return 0.5 * kn * dm * dm * g * sum;
 }
@@ -129,7 +126,7 @@ double match_points(PairSlot& s, const Candidate* cand, int n, double ks, Sharin
   PointState old[PairSlot::kMaxPoints];
   const int old_count = s.count;
   for (int j = 0; j < old_count; ++j) old[j] = s.points[j];
-  bool used[PairSlot::kMaxPoints] = {false, false, false, false};
+  bool used[PairSlot::kMaxPoints] = {};
   const double ks_new = point_ks(ks, n, sharing);
   for (int i = 0; i < n; ++i) {
     PointState ps;
@@ -149,8 +146,10 @@ double match_points(PairSlot& s, const Candidate* cand, int n, double ks, Sharin
   return lost;
 }
 
-/// Force at point i of slot s; adds to the slot's totals.
-void apply_point(PairSlot& s, int i, const Candidate& c, const LawParams& p, const Kin& A, const Kin& B) {
+/// Normal force (elastic along the depth gradient, dashpot along the normal)
+/// of one point; adds it to the slot's totals. Returns the force on b and, in
+/// `fn`, its normal component (the friction cap's load).
+Vec3 apply_normal(PairSlot& s, const Candidate& c, const LawParams& p, const Kin& A, const Kin& B, double& fn) {
   const Vec3& n = c.n;
   const Vec3 ra = c.pos - A.x, rb = c.pos - B.x;
   const Vec3 vrel = (B.v + B.w.cross(rb)) - (A.v + A.w.cross(ra));
@@ -160,7 +159,22 @@ void apply_point(PairSlot& s, int i, const Candidate& c, const LawParams& p, con
   const double fd = -c.weight * p.c * vn;
   s.viscous_loss += -fd * vn * p.dt;
   const Vec3 fel = c.elastic * c.dir;
-  const double fn = fel.dot(n) + fd;  // normal force magnitude: the friction cap
+  fn = fel.dot(n) + fd;
+  const Vec3 f = fel + n * fd;
+  s.force_b += f;
+  s.torque_b += rb.cross(f);
+  s.torque_a -= ra.cross(f);
+  return f;
+}
+
+/// Tangential spring of point i of slot s, capped at `cap`; adds its force to
+/// the slot's totals and fills result i (normal force `fnv`).
+void apply_tangential(PairSlot& s, int i, const Candidate& c, const LawParams& p, const Kin& A, const Kin& B,
+                      double cap, const Vec3& fnv) {
+  const Vec3& n = c.n;
+  const Vec3 ra = c.pos - A.x, rb = c.pos - B.x;
+  const Vec3 vrel = (B.v + B.w.cross(rb)) - (A.v + A.w.cross(ra));
+  const double vn = vrel.dot(n);
   PointState& ps = s.points[i];
   Vec3 u = ps.shear;
   const double u0sq = u.squaredNorm();
@@ -174,7 +188,6 @@ void apply_point(PairSlot& s, int i, const Candidate& c, const LawParams& p, con
   const Vec3 f_old = -ks * u;
   u += du;
   Vec3 fs = -ks * u;
-  const double cap = p.mu * std::max(fn, 0.0);
   const double msq = fs.squaredNorm();
   bool sliding = false;
   if (msq > cap * cap) {
@@ -189,11 +202,9 @@ void apply_point(PairSlot& s, int i, const Candidate& c, const LawParams& p, con
   }
   ps.shear = u;
   s.elastic_t += 0.5 * ks * u.squaredNorm();
-  const Vec3 fnv = fel + n * fd;
-  const Vec3 f = fnv + fs;
-  s.force_b += f;
-  s.torque_b += rb.cross(f);
-  s.torque_a -= ra.cross(f);
+  s.force_b += fs;
+  s.torque_b += rb.cross(fs);
+  s.torque_a -= ra.cross(fs);
   PointResult& r = s.result[i];
   r.position = c.pos;
   r.fn = fnv;
@@ -228,22 +239,52 @@ void end_contact(PairSlot& s) {
 void restiffen_volume_spring(PairSlot& s, double ks);
 
 /// Applies the law to this step's candidates: elastic forces, history, forces.
+/// `all` (na points, or null: the candidates themselves) are the points of
+/// the normal law; the candidates (at most four of them, with feature ids)
+/// carry the tangential springs, each capped at mu times its share of the
+/// contact's normal load.
 void apply_law(PairSlot& s, Candidate* cand, int nc, Sharing sharing, const LawParams& lp, const Kin& A,
-               const Kin& B, double volume_energy, double volume_ks = 0) {
+               const Kin& B, double volume_energy, double volume_ks = 0, Candidate* all = nullptr, int na = 0) {
   if (nc == 0) {
     end_contact(s);
     return;
   }
+  if (!all) all = cand, na = nc;
   double en = 0;
   LawParams p = lp;
   if (volume_energy < 0) {
     double k = lp.kn;
-    en = elastic_forces(cand, nc, lp.kn, sharing, k);
+    en = elastic_forces(all, na, lp.kn, sharing, k);
     p.c = lp.c * std::sqrt(k / lp.kn);  // 2 zeta sqrt(m_eff k): the dashpot of the contact's stiffness
   }
   s.friction_loss += match_points(s, cand, nc, lp.ks, sharing);
   if (volume_energy >= 0) restiffen_volume_spring(s, volume_ks);
-  for (int i = 0; i < nc; ++i) apply_point(s, i, cand[i], p, A, B);
+  if (all == cand) {
+    for (int i = 0; i < nc; ++i) {
+      double fn;
+      const Vec3 fnv = apply_normal(s, cand[i], p, A, B, fn);
+      apply_tangential(s, i, cand[i], p, A, B, p.mu * std::max(fn, 0.0), fnv);
+    }
+  } else {
+    // Each point's normal force counts for the kept point nearest it: the
+    // kept points' shares of the load (their friction caps) and of the
+    // normal force (their records).
+    Vec3 fnv[PairSlot::kMaxPoints];
+    double load[PairSlot::kMaxPoints];
+    for (int j = 0; j < nc; ++j) fnv[j] = Vec3::Zero(), load[j] = 0;
+    for (int i = 0; i < na; ++i) {
+      double fn;
+      const Vec3 f = apply_normal(s, all[i], p, A, B, fn);
+      int near = 0;
+      double best = (all[i].pos - cand[0].pos).squaredNorm();
+      for (int j = 1; j < nc; ++j) {
+        const double d2 = (all[i].pos - cand[j].pos).squaredNorm();
+        if (d2 < best) best = d2, near = j;
+      }
+      fnv[near] += f, load[near] += std::max(fn, 0.0);
+    }
+    for (int j = 0; j < nc; ++j) apply_tangential(s, j, cand[j], p, A, B, p.mu * load[j], fnv[j]);
+  }
   s.elastic_n = volume_energy >= 0 ? volume_energy : en;
 }
 
@@ -295,6 +336,31 @@ void restiffen_volume_spring(PairSlot& s, double ks) {
   ps.ks = ks;
 }
 
+/// A manifold's points for the law: the four kept ones with positive depth
+/// as candidates (tangential history; no point below the reference face: the
+/// contact's witness point). With `ts`, a clipped manifold's every kept point
+/// with positive depth too, in ts->law_points (*all, *na: the normal law's
+/// points, see World::Impl::compute_wall).
+void take_manifold(const ContactManifold& man, const ConvexContact& cc, double depth, Candidate* cand, int& nc,
+                   ThreadScratch* ts = nullptr, Candidate** all = nullptr, int* na = nullptr) {
+  for (int i = 0; i < man.count; ++i) {
+    const ManifoldPoint& mp = man.points[i];
+    if (mp.depth > 0) cand[nc++] = {mp.position, man.reference_normal, mp.direction, mp.depth, 0, 1, mp.feature};
+  }
+  if (nc == 0) {
+    cand[nc++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, depth, 0, 1, kSingleFeature};
+    return;
+  }
+  if (!ts || !man.clipped || man.kept <= nc) return;
+  std::vector<Candidate>& pts = ts->law_points;
+  pts.clear();
+  for (int i = 0; i < man.kept; ++i) {
+    const ManifoldPoint& mp = ts->contact.manifold_points[static_cast<std::size_t>(i)];
+    if (mp.depth > 0) pts.push_back({mp.position, man.reference_normal, mp.direction, mp.depth, 0, 1, mp.feature});
+  }
+  *all = pts.data(), *na = static_cast<int>(pts.size());
+}
+
 }  // namespace
 
 void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
@@ -325,6 +391,8 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
 
   Candidate cand[PairSlot::kMaxPoints];
   int nc = 0;
+  Candidate* all = nullptr;  // the normal law's points when they are more than the candidates
+  int na = 0;
   double contact_depth = 0;
   Sharing sharing = Sharing::independent;
   const ShapeKind ka = shape_kind[a], kb = shape_kind[b];
@@ -380,12 +448,7 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
       } else {
         const ContactManifold man = contact_manifold(sa, pa, sb, pb, cc, s.cache, ts.contact, settings.manifold);
         sharing = Sharing::shared;
-        for (int i = 0; i < man.count; ++i) {
-          const ManifoldPoint& mp = man.points[i];
-          if (mp.depth > 0) cand[nc++] = {mp.position, man.reference_normal, mp.direction, mp.depth, 0, 1, mp.feature};
-        }
-        if (nc == 0)
-          cand[nc++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, contact_depth, 0, 1, kSingleFeature};
+        take_manifold(man, cc, contact_depth, cand, nc);
       }
     }
   } else if (ka == ShapeKind::polyhedron || kb == ShapeKind::polyhedron) {
@@ -456,7 +519,7 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
   s.depth = contact_depth;
   if (nc > 0) s.normal = cand[0].n;
   const Kin A{x[a], v[a], omega[a]}, B{x[b], v[b], omega[b]};
-  apply_law(s, cand, nc, sharing, lp, A, B, volume_energy, volume_ks);
+  apply_law(s, cand, nc, sharing, lp, A, B, volume_energy, volume_ks, all, na);
   if (nc == 0) return;
   if (volume_energy >= 0) {
     s.torque_b += s.couple;
@@ -498,13 +561,15 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
   const Kin A{w.centre, w.velocity, Vec3::Zero()}, B{x[b], v[b], omega[b]};
   Candidate cand[PairSlot::kMaxPoints];
   int nc = 0;
+  Candidate* all = nullptr;  // the normal law's points when they are more than the candidates
+  int na = 0;
   double contact_depth = 0;
   double volume_energy = -1, volume_ks = 0;
   Sharing sharing = Sharing::independent;
   auto finish = [&] {
     s.depth = contact_depth;
     if (nc > 0) s.normal = cand[0].n;
-    apply_law(s, cand, nc, sharing, lp, A, B, volume_energy, volume_ks);
+    apply_law(s, cand, nc, sharing, lp, A, B, volume_energy, volume_ks, all, na);
     if (nc > 0 && volume_energy >= 0) s.torque_b += s.couple;
   };
   if (h > radius[b]) {  // beyond the wall's face plane, for every solid
@@ -609,12 +674,7 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
       } else {
         const ContactManifold man = contact_manifold(box, box_pose, shp, pose, cc, s.cache, ts.contact, settings.manifold);
         sharing = Sharing::shared;
-        for (int i = 0; i < man.count; ++i) {
-          const ManifoldPoint& mp = man.points[i];
-          if (mp.depth > 0) cand[nc++] = {mp.position, man.reference_normal, mp.direction, mp.depth, 0, 1, mp.feature};
-        }
-        if (nc == 0)
-          cand[nc++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, contact_depth, 0, 1, kSingleFeature};
+        take_manifold(man, cc, contact_depth, cand, nc, &ts, &all, &na);
       }
     }
   } else if (law.law == ContactLaw::volume) {
@@ -676,6 +736,12 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
         const int k = reduce_to_four(pos, dep, nv, n, sel);
         sharing = Sharing::shared;
         for (int i = 0; i < k; ++i) cand[nc++] = {pos[sel[i]], n, n, dep[sel[i]], 0, 1, wc.vertices[sel[i]]};
+        if (nv > k) {
+          std::vector<Candidate>& pts = ts.law_points;
+          pts.clear();
+          for (int i = 0; i < nv; ++i) pts.push_back({pos[i], n, n, dep[i], 0, 1, wc.vertices[i]});
+          all = pts.data(), na = nv;
+        }
       }
     }
   }

@@ -75,8 +75,22 @@ struct BroadphaseHolder {
   BroadphaseHolder& operator=(BroadphaseHolder&&) noexcept = default;
 };
 
+/// A point the contact law acts at (contact_forces.cpp).
+struct LawPoint {
+  Vec3 pos;
+  Vec3 n;        ///< contact normal (unit, a to b): dashpot and tangent plane
+  Vec3 dir;      ///< depth gradient: the elastic force on b is elastic * dir
+  double depth;  ///< this point's depth [m]
+  double elastic = 0;  ///< elastic force magnitude [N] (set by the law)
+  double weight = 1;   ///< share of the contact's dashpot
+  std::uint64_t feature;
+};
+
 struct ThreadScratch {
   ContactWorkspace contact;
+  /// Every point of a manifold contact (the normal law's points; the slot
+  /// keeps four of them with tangential history).
+  std::vector<LawPoint> law_points;
   /// A rectangle wall's box solid for one wall-body evaluation (8 vertices,
   /// faces -x, +x, -y, +y, -z, +z; +z is the wall's face): its extents are
   /// set per evaluation, its topology never changes.

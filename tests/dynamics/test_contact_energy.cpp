@@ -181,6 +181,71 @@ TEST_P(LoopWork, NormalForceIsTheGradientOfTheLawsEnergy) {
 INSTANTIATE_TEST_SUITE_P(Laws, LoopWork, ::testing::Values(ContactLaw::point, ContactLaw::manifold, ContactLaw::volume),
                          [](const auto& info) { return to_string(info.param); });
 
+// A face of many corners on a wall: the manifold law's energy takes every
+// corner below the wall's face, while the four points of the reduction (the
+// springs' points) change as the deepest corner moves round the face. A
+// 24-gon prism pressed 0.1 mm into a rectangle wall, its tilt turning once
+// round (so the deepest corner goes round all 24) while it bobs and slides:
+// no net work, and the four did change.
+TEST(LoopWork, ManyCornerFaceOnAWallKeepsItsEnergyWhereTheFourChange) {
+  WorldSettings s;
+  s.laws.law = ContactLaw::manifold;
+  s.laws.material.kn = 1e5;
+  s.laws.material.friction = 0;
+  s.laws.restitution = 1;
+  World w(s);
+  const double r = 0.005, hz = 0.003, d0 = 1e-4;
+  std::vector<Vec3> corners;
+  for (int k = 0; k < 24; ++k)
+    for (double z : {-hz, hz}) corners.emplace_back(r * std::cos(2 * kPi * k / 24), r * std::sin(2 * kPi * k / 24), z);
+  const auto shp = w.add_shape(ConvexShape::from_points(corners));
+  const BodyMass m = w.polyhedron_mass(shp, 2650);
+  w.add_wall(Wall::rectangle(Vec3::Zero(), Vec3::UnitZ(), Vec3::UnitX(), 0.05, 0.05));
+  const Vec3 x0(0, 0, hz - d0);
+  const auto b = w.add_polyhedron(shp, m, x0, {1, 0, 0, 0});
+  // tilt 4e-3 rad moves the corners' depths by 2e-5 m: all 24 stay below the face
+  const double tilt = 4e-3, ax = 2e-4, az = 1e-5;
+  auto at = [&](double t) {
+    PathPoint p;
+    const double phi = tilt * std::sin(t), chi = tilt * std::cos(t);
+    const Eigen::Quaterniond ry(Eigen::AngleAxisd(phi, Vec3::UnitY())), rx(Eigen::AngleAxisd(chi, Vec3::UnitX()));
+    p.q = ry * rx;
+    p.w = tilt * std::cos(t) * Vec3::UnitY() - tilt * std::sin(t) * (ry * Vec3::UnitX());
+    p.x = x0 + Vec3(ax * std::sin(t), 0, az * std::sin(2 * t));
+    p.v = Vec3(ax * std::cos(t), 0, 2 * az * std::cos(2 * t));
+    return p;
+  };
+  const int n = 400;
+  std::vector<double> g(n + 1);
+  double energy = 0;
+  int changes = 0;
+  std::vector<ContactRecord> rec, last;
+  for (int k = 0; k <= n; ++k) {
+    const PathPoint p = at(2 * kPi * k / n);
+    w.set_position(b, p.x);
+    w.set_orientation(b, qa(p.q));
+    w.refresh_forces();
+    g[k] = w.force(b).dot(p.v) + w.torque(b).dot(p.w);
+    energy += w.energy().elastic_normal / n;
+    w.contacts(rec);
+    ASSERT_EQ(rec.size(), 4u) << "sample " << k;
+    // a point farther than 1 mm from every point of the last sample: another corner
+    if (k > 0)
+      for (const ContactRecord& c : rec) {
+        double near = 1e300;
+        for (const ContactRecord& o : last) near = std::min(near, (c.point - o.point).norm());
+        changes += near > 1e-3;
+      }
+    last = rec;
+  }
+  double loop = 0;
+  for (int k = 0; k < n; ++k) loop += g[k] * (2 * kPi / n);
+  std::printf("24-gon on a wall: loop work %.3e J, mean energy %.3e J (ratio %.2e), %d changes of the four\n", loop,
+              energy, std::abs(loop) / energy, changes);
+  EXPECT_GT(changes, 0) << "the loop never changed the reduction's four: not a test of the rule";
+  EXPECT_LT(std::abs(loop), 1e-9 * energy);
+}
+
 // ---------------------------------------------------------------------------
 // Walls are solids.
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "polydem/contact/epa.hpp"
+#include "polydem/contact/manifold_point.hpp"
 
 namespace polydem {
 
@@ -50,6 +51,9 @@ struct ContactWorkspace {
   /// and the incident face's corners before clipping.
   std::vector<std::uint32_t> polygon_label[2];
   std::vector<Vec3> incident;
+  /// Every point of the last contact_manifold() call (ContactManifold::kept
+  /// of them), before the reduction to four: the normal law's points.
+  std::vector<ManifoldPoint> manifold_points;
 };
 
 }  // namespace polydem

@@ -7,48 +7,31 @@
 // two level faces as the poses round); the incident face is the other body's
 // most anti-aligned face. The incident face is clipped against the reference face's
 // side planes (Sutherland-Hodgman) and the points below the reference plane are
-// kept, then reduced to at most four that span the largest area and include the
-// deepest. A flat face resting on another thus gets its corner points and
-// their individual depths (the right torque). Other contacts (vertex or
-// edge-edge) get the single witness point.
+// kept: all of them (in the workspace) for the normal
+// law, and at most four of them that span the largest area and include the
+// deepest (ContactManifold::points) for the tangential history. A flat face
+// resting on another thus gets its corner points and their individual depths
+// (the right torque). Other contacts (vertex or edge-edge) get the single
+// witness point.
 #include <cstdint>
 
 #include "polydem/contact/contact_cache.hpp"
 #include "polydem/contact/contact_workspace.hpp"
 #include "polydem/contact/convex_contact.hpp"
+#include "polydem/contact/manifold_point.hpp"
 
 namespace polydem {
 
-/// A manifold point's depth is a function of the two poses. `direction` is
-/// its exact gradient with respect to a rigid motion of B (A held): moving B
-/// by a small rigid motion du(x) changes the depth by -direction . du(position)
-/// (to first order), so a normal force F along `direction` at `position` on B
-/// (and its opposite on A) is the gradient of any energy E(depths) with
-/// F = dE/d depth, while the point's features stay the same.
-///
-/// Where it comes from (the point is the intersection of three planes, each
-/// fixed in one body): an incident vertex has direction = the reference
-/// normal; a crossing of an incident edge with a side plane of the reference
-/// face has n - (n . e) / (s . e) s (e the edge, s the side's normal); a
-/// corner of the reference face inside the incident face has m / (m . n)
-/// (m the incident face's normal). It differs from the contact normal by
-/// O(tilt) on nearly parallel faces.
-struct ManifoldPoint {
-  Vec3 position = Vec3::Zero();  ///< world [m]: on the incident face
-  double depth = 0.0;            ///< [m] below the reference face along its normal (> 0: penetrating)
-  Vec3 direction = Vec3::UnitX();  ///< world; see above (unit for vertex points and single points)
-  /// Which features make the point (Box2D-style feature id): the reference
-  /// side (A or B), the reference and incident faces and the two clip planes
-  /// through the point (incident edges or reference sides). The same id on the
-  /// next step means the same geometric point; kSingleFeature: the witness point.
-  std::uint64_t feature = 0;
-};
-inline constexpr std::uint64_t kSingleFeature = ~std::uint64_t{0};
 
 struct ContactManifold {
   static constexpr int kMaxPoints = 4;
   ManifoldPoint points[kMaxPoints];
   int count = 0;
+  /// Every kept point, before the reduction (count <= kept): they are in
+  /// ContactWorkspace::manifold_points of the call's workspace until its next
+  /// use (the single witness point alone for an unclipped manifold). An
+  /// energy of all of them is continuous where the four change.
+  int kept = 0;
   Vec3 normal = Vec3::UnitX();   ///< world, unit, from A to B (the contact's normal)
   /// The reference face's normal, world, unit, from A to B (clipped
   /// manifolds; else the contact's normal): the points' common direction of
