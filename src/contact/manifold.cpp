@@ -56,12 +56,13 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
     m.points[0] = {0.5 * (contact.point_a + contact.point_b), -contact.distance, contact.normal, kSingleFeature};
     ws.manifold_points.assign(1, m.points[0]);
     m.clipped = false;
+    if (cache) cache->manifold_clipped = 0;
     return m;
   };
   if (contact.status != ContactStatus::penetrating && contact.status != ContactStatus::touching) return single();
   const Vec3 na = pose_a.direction_to_body(contact.normal);   // in A's frame
   const Vec3 nb = pose_b.direction_to_body(-contact.normal);  // in B's frame
-  const double align = settings.face_alignment;
+  const double align = cache && cache->manifold_clipped ? settings.face_alignment_keep : settings.face_alignment;
   // The most aligned faces, as a scan of all faces finds them: from the
   // cached hints where their certificates hold, else by the scan.
   detail::FaceExtreme ea, eb;
@@ -224,6 +225,7 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
   };
   const double sign_b = m.reference_on_a ? 1.0 : -1.0;  // I is B when the reference is on A
   m.clipped = true;
+  if (cache) cache->manifold_clipped = 1;
   m.reference_normal = sign_b * (pr.rotation * rp.normal);
   ws.manifold_points.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {

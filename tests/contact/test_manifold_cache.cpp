@@ -327,6 +327,38 @@ TEST(ManifoldCache, NearlyTiedFacesMatchFullScan) {
   EXPECT_GT(differing_choice, 0);  // the hint was wrong at times and was not taken
 }
 
+// Hysteresis (ManifoldSettings::face_alignment_keep): a contact whose last
+// manifold was clipped keeps clipping until the faces are past the looser
+// threshold; without cache, or after a single point, the entering one holds.
+// Two cubes, B tilted by 2 theta about x, the normal halfway between the
+// faces (theta from each).
+TEST(ManifoldCache, ClippedContactKeepsItsFacesToTheLooserThreshold) {
+  const ConvexShape cube = testing::box_shape(Vec3(0.01, 0.01, 0.01));
+  ContactWorkspace ws;
+  ManifoldSettings settings;
+  settings.face_alignment = std::cos(1.1 * M_PI / 180);
+  settings.face_alignment_keep = std::cos(2.2 * M_PI / 180);
+  auto at = [&](double theta_deg, ContactCache* cache) {
+    const double t = theta_deg * M_PI / 180;
+    const Pose pa{Mat3::Identity(), Vec3::Zero()};
+    const Pose pb{Eigen::AngleAxisd(2 * t, Vec3::UnitX()).toRotationMatrix(), Vec3(0, 0, 0.0199)};
+    ConvexContact c;
+    c.status = ContactStatus::penetrating;
+    c.normal = Eigen::AngleAxisd(t, Vec3::UnitX()) * Vec3::UnitZ();
+    c.distance = -1e-4;
+    c.point_a = c.point_b = Vec3(0, 0, 0.01);
+    return cache ? contact_manifold(cube, pa, cube, pb, c, *cache, ws, settings)
+                 : contact_manifold(cube, pa, cube, pb, c, ws, settings);
+  };
+  ContactCache cache;
+  EXPECT_TRUE(at(0.8, &cache).clipped);   // within the entering threshold
+  EXPECT_TRUE(at(1.6, &cache).clipped);   // kept: within the looser one
+  EXPECT_FALSE(at(1.6, nullptr).clipped); // no history: the entering threshold
+  EXPECT_FALSE(at(2.5, &cache).clipped);  // past the looser one: the single point
+  EXPECT_FALSE(at(1.6, &cache).clipped);  // and not back until within 1.1 degrees
+  EXPECT_TRUE(at(1.0, &cache).clipped);
+}
+
 }  // namespace
 }  // namespace polydem
 

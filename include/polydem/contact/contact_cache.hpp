@@ -46,6 +46,9 @@ struct ContactCache {
   static constexpr std::uint16_t kNoFace = 0xFFFF;
   std::uint16_t manifold_face_a = kNoFace, manifold_face_b = kNoFace;
   std::uint8_t simplex_count = 0;
+  /// The last contact_manifold() on this cache clipped faces (state, not a
+  /// hint: it selects ManifoldSettings::face_alignment_keep).
+  std::uint8_t manifold_clipped = 0;
   ContactFeature feature = ContactFeature::none;
   CacheState state = CacheState::empty;
 

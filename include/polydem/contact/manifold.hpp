@@ -45,6 +45,11 @@ struct ContactManifold {
 struct ManifoldSettings {
   /// A face is used as reference when cos(angle to the normal) >= this.
   double face_alignment = 0.9998;  // about 1.1 degrees
+  /// With a cache whose last manifold was clipped, faces stay in use down to
+  /// this alignment (hysteresis: a contact rocking about the threshold does
+  /// not switch between the single point and the clip at every swing). The
+  /// default, equal to face_alignment, has none; World uses cos 2.2 degrees.
+  double face_alignment_keep = 0.9998;
   /// Clipped points up to this far above the reference plane are kept [m]
   /// (with their negative depth), for speculative contacts.
   double margin = 0.0;
@@ -61,7 +66,10 @@ ContactManifold contact_manifold(const ConvexShape& a, const Pose& pose_a, const
 /// is the pair's ContactCache (the one given to collide()); its manifold face
 /// hints are read and updated. A hinted face is taken only when the direction
 /// lies in its certified normal cone (ConvexShape::normal_radius), otherwise
-/// all faces are scanned, so any cache content gives the same answer.
+/// all faces are scanned, so any hint gives the same answer. The one state
+/// the cache carries is ContactCache::manifold_clipped: while it is set the
+/// threshold is settings.face_alignment_keep (the same answer as the call
+/// without cache when that equals face_alignment, the default).
 ContactManifold contact_manifold(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
                                  const ConvexContact& contact, ContactCache& cache, ContactWorkspace& ws,
                                  const ManifoldSettings& settings = {});

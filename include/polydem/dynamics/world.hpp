@@ -63,7 +63,9 @@ struct WorldSettings {
   bool profile_phases = false;
   BlowUpLimits limits;
   NarrowphaseSettings narrowphase;
-  ManifoldSettings manifold;
+  /// Face clipping: faces within 1.1 degrees of the normal, kept to 2.2
+  /// degrees once clipped (hysteresis, ContactCache::manifold_clipped).
+  ManifoldSettings manifold{.face_alignment = 0.9998, .face_alignment_keep = 0.99926, .margin = 0.0};
 };
 
 /// Thrown by step() when a body's state leaves the limits.
