@@ -19,19 +19,24 @@ using namespace polydem;
 namespace {
 
 void print_result(const ShearRunResult& r) {
-  std::printf("  %-8s %10s %10s %10s %10s %9s %9s %8s\n", "sigma", "tau_peak", "d_peak", "tau_res", "sigma_fb",
-              "dilation", "e_load", "I");
-  std::printf("  %-8s %10s %10s %10s %10s %9s %9s %8s\n", "[kPa]", "[kPa]", "[mm]", "[kPa]", "[kPa]", "[mm]", "",
-              "");
+  std::printf("  %-8s %10s %10s %10s %10s %10s %9s %9s %8s\n", "sigma", "tau_peak", "d_peak", "tau_res", "tau_start",
+              "sigma_fb", "dilation", "e_load", "I");
+  std::printf("  %-8s %10s %10s %10s %10s %10s %9s %9s %8s\n", "[kPa]", "[kPa]", "[mm]", "[kPa]", "[kPa]", "[kPa]",
+              "[mm]", "", "");
   for (const StressResult& t : r.tests)
-    std::printf("  %-8.0f %10.2f %10.2f %10.2f %10.2f %9.2f %9.3f %8.1e\n", t.normal_stress_kpa,
-                t.peak_shear_stress_kpa, 1e3 * t.peak_shear_displacement_m, t.residual_shear_stress_kpa,
-                t.plane_normal_stress_at_peak_kpa, 1e3 * t.max_dilation_m, t.void_ratio_after_loading,
-                t.inertial_number);
+    std::printf("  %-8.0f %10.2f %10.2f %10.2f %10.2f %10.2f %9.2f %9.3f %8.1e%s\n", t.normal_stress_kpa,
+                t.nominal.peak_shear_stress_kpa, 1e3 * t.nominal.peak_shear_displacement_m,
+                t.nominal.residual_shear_stress_kpa, t.loading.shear_stress_kpa, t.plane_normal_stress_at_peak_kpa,
+                1e3 * t.max_dilation_m, t.void_ratio_after_loading, t.inertial_number,
+                t.failure.empty() ? "" : "  (failed)");
+  std::printf("  (stresses on the nominal area L W; peak: the largest window mean; e_load: void ratio to the plate)\n");
   if (r.has_fit) {
-    std::printf("  Mohr-Coulomb (peak vs plate stress):   phi = %.1f deg, c = %.1f kPa, r2 = %.3f\n",
+    std::printf("  Mohr-Coulomb, nominal area L W (main):     phi = %.1f deg, c = %.1f kPa, r2 = %.3f\n",
                 r.mohr_coulomb.friction_angle_deg, r.mohr_coulomb.cohesion_kpa, r.mohr_coulomb.r2);
-    std::printf("  Mohr-Coulomb (peak vs force balance):  phi = %.1f deg, c = %.1f kPa, r2 = %.3f\n",
+    std::printf("  Mohr-Coulomb, corrected area W (L - d):    phi = %.1f deg, c = %.1f kPa, r2 = %.3f\n",
+                r.mohr_coulomb_corrected.friction_angle_deg, r.mohr_coulomb_corrected.cohesion_kpa,
+                r.mohr_coulomb_corrected.r2);
+    std::printf("  Mohr-Coulomb, force-balance normal stress: phi = %.1f deg, c = %.1f kPa, r2 = %.3f\n",
                 r.mohr_coulomb_force_balance.friction_angle_deg, r.mohr_coulomb_force_balance.cohesion_kpa,
                 r.mohr_coulomb_force_balance.r2);
   }

@@ -194,7 +194,8 @@ ShearTestSpec read_shear_test_spec(const std::string& path, const std::vector<st
     s.gravity = r.number(*c, "contact.", "gravity", s.gravity, 0, 1e3);
   }
   if (const toml::table* t = r.table(root, "test", false)) {
-    r.check_keys(*t, "test.", {"normal_stress_kpa", "shear_rate", "target_inertial_number", "max_shear_displacement"});
+    r.check_keys(*t, "test.", {"normal_stress_kpa", "shear_rate", "target_inertial_number", "max_shear_displacement",
+                               "peak_window", "residual_fraction"});
     if (const toml::node* n = t->get("normal_stress_kpa")) {
       const toml::array* a = n->as_array();
       if (!a || a->empty()) r.fail("test.normal_stress_kpa", "expected a non-empty array of stresses [kPa]");
@@ -209,6 +210,14 @@ ShearTestSpec read_shear_test_spec(const std::string& path, const std::vector<st
     s.shear_rate = r.number(*t, "test.", "shear_rate", s.shear_rate, 0, 100);
     s.target_inertial_number = r.number(*t, "test.", "target_inertial_number", s.target_inertial_number, 0, 1, true);
     s.max_shear_displacement = r.number(*t, "test.", "max_shear_displacement", s.max_shear_displacement, 0, inf, true);
+    s.peak_window = r.number(*t, "test.", "peak_window", s.peak_window, 0, inf, true);
+    s.residual_fraction = r.number(*t, "test.", "residual_fraction", s.residual_fraction, 0, 1, true);
+  }
+  if (s.peak_window > s.max_shear_displacement) {
+    std::ostringstream os;
+    os << "value " << s.peak_window << " exceeds test.max_shear_displacement = " << s.max_shear_displacement
+       << ": expected a window inside the shear displacement [m]";
+    r.fail("test.peak_window", os.str());
   }
   if (const toml::table* k = r.table(root, "packing", false)) {
     r.check_keys(*k, "packing.", {"initial_scale", "attempts", "seed", "height_factor"});
@@ -231,11 +240,16 @@ ShearTestSpec read_shear_test_spec(const std::string& path, const std::vector<st
     s.growth_damping = r.damping(*g, "growth.", s.growth_damping);
   }
   if (const toml::table* l = r.table(root, "loading", false)) {
-    r.check_keys(*l, "loading.", {"servo_alpha", "tolerance", "hold_steps", "max_steps", "local_damping", "restitution"});
+    r.check_keys(*l, "loading.", {"servo_alpha", "tolerance", "hold_steps", "max_steps", "velocity_fraction",
+                                  "horizontal_fraction", "local_damping", "restitution"});
     s.servo_alpha = r.number(*l, "loading.", "servo_alpha", s.servo_alpha, 0, 1, true);
     s.servo_tolerance = r.number(*l, "loading.", "tolerance", s.servo_tolerance, 0, 1, true);
     s.servo_hold_steps = r.integer(*l, "loading.", "hold_steps", s.servo_hold_steps, 1, 100000000);
     s.max_loading_steps = r.integer(*l, "loading.", "max_steps", s.max_loading_steps, 1, 1000000000);
+    s.loading_velocity_fraction =
+        r.number(*l, "loading.", "velocity_fraction", s.loading_velocity_fraction, 0, inf, true);
+    s.loading_horizontal_fraction =
+        r.number(*l, "loading.", "horizontal_fraction", s.loading_horizontal_fraction, 0, inf, true);
     s.loading_damping = r.damping(*l, "loading.", s.loading_damping);
   }
   if (const toml::table* h = r.table(root, "shear", false)) {

@@ -107,6 +107,10 @@ void add_plate(World& world, ShearBoxWalls& walls, const ShearBox& box, double z
                                                                 0.5 * box.width, friction)));
 }
 
+double box_offset(const World& world, const ShearBoxWalls& walls, const ShearBox& box) {
+  return world.wall(walls.floor).centre.x() - 0.5 * box.length;
+}
+
 void set_lower_box_velocity(World& world, const ShearBoxWalls& walls, const Vec3& v) {
   world.set_wall_velocity(walls.floor, v);
   for (std::uint32_t i : walls.lower) world.set_wall_velocity(i, v);

@@ -6,7 +6,7 @@ namespace polydem {
 
 namespace {
 
-constexpr int kVersion = 2;
+constexpr int kVersion = 3;
 
 void put_vec(ByteWriter& w, const Vec3& v) { w.put(v.x()), w.put(v.y()), w.put(v.z()); }
 Vec3 get_vec(ByteReader& r) {
@@ -18,11 +18,11 @@ void put_world(ByteWriter& w, const World& world) { w.put_vector(world.save()); 
 void get_world(ByteReader& r, World& world) { world.restore(r.get_vector<std::byte>()); }
 
 void put_result(ByteWriter& w, const StressResult& r) {
-  for (double v : {r.normal_stress_kpa, r.peak_shear_stress_kpa, r.peak_shear_displacement_m,
-                   r.residual_shear_stress_kpa, r.plane_normal_stress_at_peak_kpa, r.wall_vertical_force_at_peak,
+  for (double v : {r.normal_stress_kpa, r.plane_normal_stress_at_peak_kpa, r.wall_vertical_force_at_peak,
                    r.max_dilation_m, r.void_ratio_after_loading, r.height_after_loading, r.upper_box_height,
                    r.shear_rate, r.inertial_number, r.wall_s, r.particle_steps_per_s, r.energy_balance_error})
     w.put(v);
+  w.put(r.nominal), w.put(r.corrected), w.put(r.loading);
   w.put(r.loading_steps), w.put(r.steps), w.put(r.loading_converged);
   w.put_vector(r.series);
   w.put_string(r.failure);
@@ -30,11 +30,11 @@ void put_result(ByteWriter& w, const StressResult& r) {
 
 StressResult get_result(ByteReader& r) {
   StressResult x;
-  for (double* v : {&x.normal_stress_kpa, &x.peak_shear_stress_kpa, &x.peak_shear_displacement_m,
-                    &x.residual_shear_stress_kpa, &x.plane_normal_stress_at_peak_kpa, &x.wall_vertical_force_at_peak,
+  for (double* v : {&x.normal_stress_kpa, &x.plane_normal_stress_at_peak_kpa, &x.wall_vertical_force_at_peak,
                     &x.max_dilation_m, &x.void_ratio_after_loading, &x.height_after_loading, &x.upper_box_height,
                     &x.shear_rate, &x.inertial_number, &x.wall_s, &x.particle_steps_per_s, &x.energy_balance_error})
     *v = r.get<double>();
+  x.nominal = r.get<CurveFigures>(), x.corrected = r.get<CurveFigures>(), x.loading = r.get<LoadingReport>();
   x.loading_steps = r.get<std::int64_t>(), x.steps = r.get<std::int64_t>(), x.loading_converged = r.get<bool>();
   x.series = r.get_vector<ShearRecord>();
   x.failure = r.get_string();
@@ -86,7 +86,7 @@ void save_stress_run(const StressRun& run, const std::string& path) {
   put_result(w, run.result);
   w.put(run.loading_step), w.put(run.shear_step), w.put(run.shear_steps);
   w.put_vector(run.recent);
-  w.put(run.loaded), w.put(run.plate_contacts), w.put(run.plate_z0);
+  w.put(run.loaded), w.put(run.plate_stiffness), w.put(run.plate_z0), w.put(run.offset0);
   put_vec(w, run.interval.lower), put_vec(w, run.interval.upper), put_vec(w, run.interval.plate);
   w.put(run.interval_samples), w.put(run.max_work), w.put(run.elapsed_s);
   write_checkpoint(path, "shear-stress-run", kVersion, w.bytes());
@@ -107,8 +107,9 @@ StressRun load_stress_run(const std::string& path) {
   run.result = get_result(r);
   run.loading_step = r.get<std::int64_t>(), run.shear_step = r.get<std::int64_t>();
   run.shear_steps = r.get<std::int64_t>();
-  run.recent = r.get_vector<double>();
-  run.loaded = r.get<bool>(), run.plate_contacts = r.get<int>(), run.plate_z0 = r.get<double>();
+  run.recent = r.get_vector<StressRun::LoadSample>();
+  run.loaded = r.get<bool>(), run.plate_stiffness = r.get<double>(), run.plate_z0 = r.get<double>();
+  run.offset0 = r.get<double>();
   run.interval.lower = get_vec(r), run.interval.upper = get_vec(r), run.interval.plate = get_vec(r);
   run.interval_samples = r.get<int>(), run.max_work = r.get<double>(), run.elapsed_s = r.get<double>();
   if (!r.at_end()) r.fail("trailing bytes");

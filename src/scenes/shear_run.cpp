@@ -126,26 +126,89 @@ class ResultFiles {
 void write_csv(const StressResult& r, const std::string& path, ResultFiles& files) {
   auto& o = files.add(path);
   o.precision(10);
-  o << "time_s,shear_displacement_m,shear_stress_kpa,plate_stress_kpa,plane_normal_stress_kpa,"
+  o << "time_s,shear_displacement_m,shear_force_n,plate_force_n,shear_stress_nominal_kpa,plate_stress_nominal_kpa,"
+       "shear_stress_corrected_kpa,plate_stress_corrected_kpa,plane_normal_stress_nominal_kpa,"
        "wall_vertical_force_n,vertical_displacement_m,box_shear_stress_now_kpa,plane_shear_stress_now_kpa,"
        "balance_normal_stress_now_kpa,plane_normal_stress_now_kpa,coordination,unbalanced_ratio,kinetic_j,elastic_j,"
        "friction_dissipated_j,damping_dissipated_j,work_walls_j,energy_balance_j\n";
   for (const ShearRecord& s : r.series) {
     const EnergyTerms& e = s.energy;
-    o << s.time << ',' << s.shear_displacement << ',' << s.shear_stress_kpa << ',' << s.plate_stress_kpa << ','
-      << s.plane_normal_stress_kpa << ',' << s.wall_vertical_force << ',' << s.vertical_displacement << ','
-      << s.box_shear_stress_now_kpa << ',' << s.plane_shear_stress_now_kpa << ','
-      << s.balance_normal_stress_now_kpa << ',' << s.plane_normal_stress_now_kpa << ',' << s.coordination << ',' << s.unbalanced_ratio << ',' << e.kinetic() << ',' << e.elastic() << ','
-      << e.friction_dissipated << ',' << e.viscous_dissipated + e.local_damping_dissipated << ',' << e.work_walls
-      << ',' << e.balance << '\n';
+    o << s.time << ',' << s.shear_displacement << ',' << s.shear_force << ',' << s.plate_force << ','
+      << s.shear_stress_kpa << ',' << s.plate_stress_kpa << ',' << s.shear_stress_corrected_kpa << ','
+      << s.plate_stress_corrected_kpa << ',' << s.plane_normal_stress_kpa << ',' << s.wall_vertical_force << ','
+      << s.vertical_displacement << ',' << s.box_shear_stress_now_kpa << ',' << s.plane_shear_stress_now_kpa << ','
+      << s.balance_normal_stress_now_kpa << ',' << s.plane_normal_stress_now_kpa << ',' << s.coordination << ','
+      << s.unbalanced_ratio << ',' << e.kinetic() << ',' << e.elastic() << ',' << e.friction_dissipated << ','
+      << e.viscous_dissipated + e.local_damping_dissipated << ',' << e.work_walls << ',' << e.balance << '\n';
   }
 }
 
+constexpr const char* kNominalArea = "nominal L W (shear and normal stress)";
+constexpr const char* kCorrectedArea = "corrected W (L - d) (shear and normal stress)";
+
+nlohmann::json curve_json(const CurveFigures& c, const char* area) {
+  return {{"area", area},
+          {"peak_shear_stress_kpa", c.peak_shear_stress_kpa},
+          {"peak_shear_displacement_m", c.peak_shear_displacement_m},
+          {"normal_stress_at_peak_kpa", c.normal_stress_at_peak_kpa},
+          {"residual_shear_stress_kpa", c.residual_shear_stress_kpa},
+          {"residual_normal_stress_kpa", c.residual_normal_stress_kpa}};
+}
+
+CurveFigures curve_from_json(const nlohmann::json& j) {
+  CurveFigures c;
+  c.peak_shear_stress_kpa = j.at("peak_shear_stress_kpa").get<double>();
+  c.peak_shear_displacement_m = j.at("peak_shear_displacement_m").get<double>();
+  c.normal_stress_at_peak_kpa = j.at("normal_stress_at_peak_kpa").get<double>();
+  c.residual_shear_stress_kpa = j.at("residual_shear_stress_kpa").get<double>();
+  c.residual_normal_stress_kpa = j.at("residual_normal_stress_kpa").get<double>();
+  return c;
+}
+
+nlohmann::json loading_json(const LoadingReport& l) {
+  return {{"converged", l.converged},
+          {"steps", l.steps},
+          {"window_s", l.window_s},
+          {"plate_stress_kpa", l.plate_stress_kpa},
+          {"stress_error", l.stress_error},
+          {"worst_stress_error", l.worst_stress_error},
+          {"plate_speed_over_shear_rate", l.plate_speed_ratio},
+          {"horizontal_over_plate_force", l.horizontal_force_ratio},
+          {"shear_stress_at_start_kpa", l.shear_stress_kpa},
+          {"plate_bodies", l.plate_bodies},
+          {"plate_contact_records", l.plate_contacts},
+          {"plate_stiffness_n_per_m", l.plate_stiffness},
+          {"pre_shear_offset_m", l.pre_shear_offset_m}};
+}
+
+LoadingReport loading_from_json(const nlohmann::json& j) {
+  LoadingReport l;
+  l.converged = j.at("converged").get<bool>();
+  l.steps = j.at("steps").get<std::int64_t>();
+  l.window_s = j.at("window_s").get<double>();
+  l.plate_stress_kpa = j.at("plate_stress_kpa").get<double>();
+  l.stress_error = j.at("stress_error").get<double>();
+  l.worst_stress_error = j.at("worst_stress_error").get<double>();
+  l.plate_speed_ratio = j.at("plate_speed_over_shear_rate").get<double>();
+  l.horizontal_force_ratio = j.at("horizontal_over_plate_force").get<double>();
+  l.shear_stress_kpa = j.at("shear_stress_at_start_kpa").get<double>();
+  l.plate_bodies = j.at("plate_bodies").get<int>();
+  l.plate_contacts = j.at("plate_contact_records").get<int>();
+  l.plate_stiffness = j.at("plate_stiffness_n_per_m").get<double>();
+  l.pre_shear_offset_m = j.at("pre_shear_offset_m").get<double>();
+  return l;
+}
+
+/// A test's JSON: the main (nominal-area) figures at the top level, where
+/// readers of earlier summaries find them, and both conventions labelled.
 nlohmann::json test_json(const StressResult& r) {
   return {{"normal_stress_kpa", r.normal_stress_kpa},
-          {"peak_shear_stress_kpa", r.peak_shear_stress_kpa},
-          {"peak_shear_displacement_m", r.peak_shear_displacement_m},
-          {"residual_shear_stress_kpa", r.residual_shear_stress_kpa},
+          {"stress_area", kNominalArea},
+          {"peak_shear_stress_kpa", r.nominal.peak_shear_stress_kpa},
+          {"peak_shear_displacement_m", r.nominal.peak_shear_displacement_m},
+          {"residual_shear_stress_kpa", r.nominal.residual_shear_stress_kpa},
+          {"nominal_area", curve_json(r.nominal, kNominalArea)},
+          {"corrected_area", curve_json(r.corrected, kCorrectedArea)},
           {"plane_normal_stress_at_peak_kpa", r.plane_normal_stress_at_peak_kpa},
           {"wall_vertical_force_at_peak_n", r.wall_vertical_force_at_peak},
           {"max_dilation_m", r.max_dilation_m},
@@ -156,6 +219,7 @@ nlohmann::json test_json(const StressResult& r) {
           {"inertial_number", r.inertial_number},
           {"loading_steps", r.loading_steps},
           {"loading_converged", r.loading_converged},
+          {"loading", loading_json(r.loading)},
           {"steps", r.steps},
           {"wall_s", r.wall_s},
           {"particle_steps_per_s", r.particle_steps_per_s},
@@ -167,9 +231,8 @@ nlohmann::json test_json(const StressResult& r) {
 StressResult test_from_json(const nlohmann::json& j) {
   StressResult r;
   r.normal_stress_kpa = j.at("normal_stress_kpa").get<double>();
-  r.peak_shear_stress_kpa = j.at("peak_shear_stress_kpa").get<double>();
-  r.peak_shear_displacement_m = j.at("peak_shear_displacement_m").get<double>();
-  r.residual_shear_stress_kpa = j.at("residual_shear_stress_kpa").get<double>();
+  r.nominal = curve_from_json(j.at("nominal_area"));
+  r.corrected = curve_from_json(j.at("corrected_area"));
   r.plane_normal_stress_at_peak_kpa = j.at("plane_normal_stress_at_peak_kpa").get<double>();
   r.wall_vertical_force_at_peak = j.at("wall_vertical_force_at_peak_n").get<double>();
   r.max_dilation_m = j.at("max_dilation_m").get<double>();
@@ -180,6 +243,7 @@ StressResult test_from_json(const nlohmann::json& j) {
   r.inertial_number = j.at("inertial_number").get<double>();
   r.loading_steps = j.at("loading_steps").get<std::int64_t>();
   r.loading_converged = j.at("loading_converged").get<bool>();
+  r.loading = loading_from_json(j.at("loading"));
   r.steps = j.at("steps").get<std::int64_t>();
   r.wall_s = j.at("wall_s").get<double>();
   r.particle_steps_per_s = j.at("particle_steps_per_s").get<double>();
@@ -188,41 +252,36 @@ StressResult test_from_json(const nlohmann::json& j) {
   return r;
 }
 
+constexpr const char* kMainFit =
+    "main: windowed peak shear stress vs the plate stress over the same window, both on the nominal area L W";
+constexpr const char* kCorrectedFit =
+    "windowed peak shear stress vs the plate stress over the same window, both on the corrected area W (L - d)";
+constexpr const char* kBalanceFit =
+    "windowed peak shear stress vs the shear plane's normal stress from the force balance, both on L W";
+
 nlohmann::json fit_json(const MohrCoulombFit& f, const char* sigma) {
   return {{"friction_angle_deg", f.friction_angle_deg}, {"cohesion_kpa", f.cohesion_kpa}, {"r2", f.r2},
           {"points", f.points}, {"normal_stress", sigma}};
 }
 
-void fit(ShearRunResult& r) {
-  std::vector<double> s, sp, t;
-  for (const StressResult& x : r.tests) {
-    if (!x.failure.empty()) continue;
-    s.push_back(x.normal_stress_kpa);
-    sp.push_back(x.plane_normal_stress_at_peak_kpa);
-    t.push_back(x.peak_shear_stress_kpa);
-  }
-  std::vector<double> distinct = s;
-  std::sort(distinct.begin(), distinct.end());
-  r.has_fit = std::unique(distinct.begin(), distinct.end()) - distinct.begin() >= 2;
-  if (!r.has_fit) return;
-  r.mohr_coulomb = fit_mohr_coulomb(s, t);
-  r.mohr_coulomb_force_balance = fit_mohr_coulomb(sp, t);
-}
-
 void write_plots(const ShearRunResult& r, const std::string& dir, ResultFiles& files) {
-  Plot curves{"Shear stress vs shear displacement", "shear displacement [mm]", "shear stress [kPa]", {}};
+  Plot curves{"Shear stress vs shear displacement (solid: nominal area L W; dashed: corrected area W (L - d))",
+              "shear displacement [mm]", "shear stress [kPa]", {}};
   Plot dil{"Vertical vs shear displacement (+: dilation)", "shear displacement [mm]", "vertical displacement [mm]",
            {}};
   for (const StressResult& t : r.tests) {
-    PlotSeries c, d;
+    PlotSeries c, cc, d;
     std::ostringstream name;
     name << t.normal_stress_kpa << " kPa";
     c.name = d.name = name.str();
+    cc.name = name.str() + " (corrected area)";
+    cc.dashed = true;
     for (const ShearRecord& s : t.series) {
       c.x.push_back(1e3 * s.shear_displacement), c.y.push_back(s.shear_stress_kpa);
+      cc.x.push_back(1e3 * s.shear_displacement), cc.y.push_back(s.shear_stress_corrected_kpa);
       d.x.push_back(1e3 * s.shear_displacement), d.y.push_back(1e3 * s.vertical_displacement);
     }
-    curves.series.push_back(c), dil.series.push_back(d);
+    curves.series.push_back(c), curves.series.push_back(cc), dil.series.push_back(d);
   }
   dil.y_from_zero = true;
   if (!curves.series.empty() && !curves.series.front().x.empty()) {
@@ -230,19 +289,22 @@ void write_plots(const ShearRunResult& r, const std::string& dir, ResultFiles& f
     files.add((fs::path(dir) / "dilation.svg").string()) << plot_svg(dil);
   }
   if (!r.has_fit) return;
-  Plot mc{"Mohr-Coulomb strength (peak)", "normal stress [kPa]", "shear stress [kPa]", {}};
-  PlotSeries pts{"peak (plate stress)", {}, {}, true, false};
-  PlotSeries ptb{"peak (force balance)", {}, {}, true, false};
+  Plot mc{"Mohr-Coulomb strength (windowed peak)", "normal stress [kPa]", "shear stress [kPa]", {}};
+  PlotSeries pts{"peak, nominal area L W", {}, {}, true, false};
+  PlotSeries ptc{"peak, corrected area W (L - d)", {}, {}, true, false};
+  PlotSeries ptb{"peak (L W) vs force-balance normal stress", {}, {}, true, false};
   double smax = 0;
   for (const StressResult& t : r.tests) {
     if (!t.failure.empty()) continue;
-    pts.x.push_back(t.normal_stress_kpa), pts.y.push_back(t.peak_shear_stress_kpa);
-    ptb.x.push_back(t.plane_normal_stress_at_peak_kpa), ptb.y.push_back(t.peak_shear_stress_kpa);
-    smax = std::max({smax, t.normal_stress_kpa, t.plane_normal_stress_at_peak_kpa});
+    pts.x.push_back(t.nominal.normal_stress_at_peak_kpa), pts.y.push_back(t.nominal.peak_shear_stress_kpa);
+    ptc.x.push_back(t.corrected.normal_stress_at_peak_kpa), ptc.y.push_back(t.corrected.peak_shear_stress_kpa);
+    ptb.x.push_back(t.plane_normal_stress_at_peak_kpa), ptb.y.push_back(t.nominal.peak_shear_stress_kpa);
+    smax = std::max({smax, t.nominal.normal_stress_at_peak_kpa, t.corrected.normal_stress_at_peak_kpa,
+                     t.plane_normal_stress_at_peak_kpa});
   }
   auto line = [&](const MohrCoulombFit& f, const std::string& name, bool dashed) {
     PlotSeries l;
-    char buf[96];
+    char buf[128];
     std::snprintf(buf, sizeof buf, "%s: phi %.1f, c %.1f", name.c_str(), f.friction_angle_deg, f.cohesion_kpa);
     l.name = buf;
     l.dashed = dashed;
@@ -251,7 +313,9 @@ void write_plots(const ShearRunResult& r, const std::string& dir, ResultFiles& f
     l.y = {f.cohesion_kpa, f.cohesion_kpa + k * 1.1 * smax};
     return l;
   };
-  mc.series = {pts, line(r.mohr_coulomb, "fit", false), ptb, line(r.mohr_coulomb_force_balance, "fit", true)};
+  mc.series = {pts, line(r.mohr_coulomb, "fit, nominal area (main)", false), ptc,
+               line(r.mohr_coulomb_corrected, "fit, corrected area", true), ptb,
+               line(r.mohr_coulomb_force_balance, "fit, force balance", true)};
   files.add((fs::path(dir) / "mohr_coulomb.svg").string()) << plot_svg(mc);
 }
 
@@ -291,9 +355,9 @@ nlohmann::json summary_json(const ShearTestSpec* spec, const ShearRunResult& r) 
   j["tests"] = nlohmann::json::array();
   for (const StressResult& t : r.tests) j["tests"].push_back(test_json(t));
   if (r.has_fit) {
-    j["mohr_coulomb"] = fit_json(r.mohr_coulomb, "plate (nominal) normal stress");
-    j["mohr_coulomb_force_balance"] =
-        fit_json(r.mohr_coulomb_force_balance, "shear-plane normal stress from the force balance");
+    j["mohr_coulomb"] = fit_json(r.mohr_coulomb, kMainFit);
+    j["mohr_coulomb_corrected_area"] = fit_json(r.mohr_coulomb_corrected, kCorrectedFit);
+    j["mohr_coulomb_force_balance"] = fit_json(r.mohr_coulomb_force_balance, kBalanceFit);
   }
   j["warnings"] = r.warnings;
   j["wall_s"] = r.wall_s;
@@ -325,6 +389,25 @@ void prepare_out_dir(const std::string& dir, bool force, bool resume = false) {
 
 }  // namespace
 
+void fit_strength(ShearRunResult& r) {
+  std::vector<double> s, t, sc, tc, sb;
+  for (const StressResult& x : r.tests) {
+    if (!x.failure.empty()) continue;
+    s.push_back(x.nominal.normal_stress_at_peak_kpa), t.push_back(x.nominal.peak_shear_stress_kpa);
+    sc.push_back(x.corrected.normal_stress_at_peak_kpa), tc.push_back(x.corrected.peak_shear_stress_kpa);
+    sb.push_back(x.plane_normal_stress_at_peak_kpa);
+  }
+  std::vector<double> distinct;
+  for (const StressResult& x : r.tests)
+    if (x.failure.empty()) distinct.push_back(x.normal_stress_kpa);
+  std::sort(distinct.begin(), distinct.end());
+  r.has_fit = std::unique(distinct.begin(), distinct.end()) - distinct.begin() >= 2;
+  if (!r.has_fit) return;
+  r.mohr_coulomb = fit_mohr_coulomb(s, t);
+  r.mohr_coulomb_corrected = fit_mohr_coulomb(sc, tc);
+  r.mohr_coulomb_force_balance = fit_mohr_coulomb(sb, t);
+}
+
 std::string resume_scene(const std::string& run_dir, std::string* library, std::vector<double>* stresses,
                          std::vector<std::string>* overrides) {
   const fs::path p = fs::path(run_dir) / "checkpoints" / "run.json";
@@ -354,6 +437,10 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
       }
     stresses = opt.stresses;
   }
+  if (!opt.resume && !fs::is_regular_file(spec.library_path))
+    throw std::invalid_argument(spec.source + ": library.path: " + spec.library_path +
+                                ": no such file (scripts/quickstart makes the libraries the bundled samples name; "
+                                "polygen generate makes others)");
   prepare_out_dir(opt.out_dir, opt.force, opt.resume);
   const fs::path ckpt = fs::path(opt.out_dir) / "checkpoints";
   fs::create_directories(ckpt);
@@ -454,7 +541,7 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
         std::function<void(const StressRun&, std::int64_t)> frame;
         if (spec.write_vtk) frame = [&](const StressRun& at, std::int64_t n) {
           fs::create_directories(vtk);
-          const double d = at.result.shear_rate * at.shear_step * sample.dt;
+          const double d = at.offset0 + at.result.shear_rate * at.shear_step * sample.dt;
           write_world_vtp(at.world, spec.box, at.walls.top, d, (vtk / frame_name(tag, "", n)).string());
           write_force_network(at.world, (vtk / frame_name(tag, "_forces", n)).string());
         };
@@ -517,15 +604,9 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
          << " exceeds 1e-3: the test is not quasi-static (lower test.shear_rate)";
       r.warnings.push_back(os.str());
     }
-    if (!t.loading_converged) {
-      std::ostringstream os;
-      os << t.normal_stress_kpa << " kPa: the servo did not hold the stress within loading.tolerance in "
-         << t.loading_steps << " steps (raise loading.max_steps)";
-      r.warnings.push_back(os.str());
-    }
     write_csv(t, (fs::path(opt.out_dir) / (stress_tag(t.normal_stress_kpa) + ".csv")).string(), files);
   }
-  fit(r);
+  fit_strength(r);
   write_plots(r, opt.out_dir, files);
   sample.world = World();
   r.sample_info = std::move(sample);
@@ -560,7 +641,7 @@ ShearRunResult merge_shear_runs(const std::vector<std::string>& dirs, const std:
   std::sort(r.tests.begin(), r.tests.end(),
             [](const StressResult& a, const StressResult& b) { return a.normal_stress_kpa < b.normal_stress_kpa; });
   prepare_out_dir(out_dir, force);
-  fit(r);
+  fit_strength(r);
   ResultFiles files;
   write_plots(r, out_dir, files);
   nlohmann::json j = summary_json(nullptr, r);
@@ -603,18 +684,18 @@ ShearComparison compare_representations(const ShearTestSpec& spec,
                         {"particles", r.sample_info.particles}};
     PlotSeries pts{to_string(rep), {}, {}, true, false};
     for (const StressResult& t : r.tests) {
-      e["peak_shear_stress_kpa"].push_back(t.peak_shear_stress_kpa);
+      e["peak_shear_stress_kpa"].push_back(t.nominal.peak_shear_stress_kpa);
       e["normal_stress_kpa"].push_back(t.normal_stress_kpa);
-      pts.x.push_back(t.normal_stress_kpa), pts.y.push_back(t.peak_shear_stress_kpa);
-      csv << to_string(rep) << ',' << t.normal_stress_kpa << ',' << t.peak_shear_stress_kpa << ','
-          << t.residual_shear_stress_kpa << ',' << t.max_dilation_m << ','
+      pts.x.push_back(t.normal_stress_kpa), pts.y.push_back(t.nominal.peak_shear_stress_kpa);
+      csv << to_string(rep) << ',' << t.normal_stress_kpa << ',' << t.nominal.peak_shear_stress_kpa << ','
+          << t.nominal.residual_shear_stress_kpa << ',' << t.max_dilation_m << ','
           << (r.has_fit ? r.mohr_coulomb.friction_angle_deg : NAN) << ','
           << (r.has_fit ? r.mohr_coulomb.cohesion_kpa : NAN) << ',' << (r.has_fit ? r.mohr_coulomb.r2 : NAN) << '\n';
     }
     if (r.has_fit) {
-      e["mohr_coulomb"] = fit_json(r.mohr_coulomb, "plate (nominal) normal stress");
-      e["mohr_coulomb_force_balance"] =
-          fit_json(r.mohr_coulomb_force_balance, "shear-plane normal stress from the force balance");
+      e["mohr_coulomb"] = fit_json(r.mohr_coulomb, kMainFit);
+      e["mohr_coulomb_corrected_area"] = fit_json(r.mohr_coulomb_corrected, kCorrectedFit);
+      e["mohr_coulomb_force_balance"] = fit_json(r.mohr_coulomb_force_balance, kBalanceFit);
     }
     j["runs"].push_back(e);
     plot.series.push_back(pts);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "polydem/dynamics/rotation.hpp"
@@ -222,29 +223,105 @@ PreparedSample prepare_sample(const ShearTestSpec& spec, const ParticleLibrary& 
   return out;
 }
 
+double nominal_area(const ShearBox& box) { return box.length * box.width; }
+
+double corrected_area(const ShearBox& box, double d) {
+  return box.width * std::max(box.length - std::abs(d), 1e-9 * box.length);
+}
+
+void set_box_stresses(ShearRecord& rec, const ShearBox& box, double d, double shear_force, double plate_force,
+                      double offset0) {
+  rec.shear_displacement = d;
+  rec.shear_force = shear_force;
+  rec.plate_force = plate_force;
+  const double a = nominal_area(box), ac = corrected_area(box, offset0 + d);
+  rec.shear_stress_kpa = shear_force / a * 1e-3;
+  rec.plate_stress_kpa = plate_force / a * 1e-3;
+  rec.shear_stress_corrected_kpa = shear_force / ac * 1e-3;
+  rec.plate_stress_corrected_kpa = plate_force / ac * 1e-3;
+}
+
+CurveFigures read_curve(const std::vector<double>& d, const std::vector<double>& tau,
+                        const std::vector<double>& sigma, double window, double residual_fraction) {
+  CurveFigures f;
+  const std::size_t n = std::min({d.size(), tau.size(), sigma.size()});
+  if (n == 0) return f;
+  auto mean = [&](const std::vector<double>& x, std::size_t i0, std::size_t i1) {
+    double s = 0;
+    for (std::size_t i = i0; i < i1; ++i) s += x[i];
+    return s / double(i1 - i0);
+  };
+  // Every window [d_i, d_i + window] that ends inside the curve; its rows are
+  // those with d in it. Rounding of d: a row within 1e-9 window of an end counts.
+  const double eps = 1e-9 * window, end = d[n - 1];
+  double best = -INFINITY;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < n && d[i] + window <= end + eps; ++i) {
+    j = std::max(j, i + 1);
+    while (j < n && d[j] <= d[i] + window + eps) ++j;
+    const double m = mean(tau, i, j);
+    if (m > best) best = m, f.peak_first = i, f.peak_last = j;
+  }
+  if (!std::isfinite(best)) f.peak_first = 0, f.peak_last = n;  // shorter than one window: the whole curve
+  f.peak_shear_stress_kpa = mean(tau, f.peak_first, f.peak_last);
+  f.peak_shear_displacement_m = mean(d, f.peak_first, f.peak_last);
+  f.normal_stress_at_peak_kpa = mean(sigma, f.peak_first, f.peak_last);
+  const double from = d[0] + (1 - residual_fraction) * (end - d[0]);
+  std::size_t r0 = n - 1;
+  while (r0 > 0 && d[r0 - 1] >= from - eps) --r0;
+  f.residual_shear_stress_kpa = mean(tau, r0, n);
+  f.residual_normal_stress_kpa = mean(sigma, r0, n);
+  return f;
+}
+
 namespace {
 
-/// The plate's servo (PFC): v = G (sigma - target), G = alpha A / (k_total dt n),
-/// k_total = kn x (contacts on the plate, at least one), for a velocity held
-/// over n steps (PFC's G is for n = 1: one update per step; holding it n
-/// steps multiplies the loop gain by n, and above 2 the plate oscillates).
-/// |v| is capped so the plate moves at most 2e-4 d50 per step.
+constexpr std::int64_t kServoChunk = 10;
+constexpr std::int64_t kRecountEvery = 200;  ///< steps between counts of the bodies on the plate
+/// The lower half's x servo while loading acts on the mean horizontal force
+/// of the last kHorizontalMean updates (one update's force from a few
+/// contacts is noise, and chasing it shakes the sample), with kHorizontalGain
+/// x the plate's gain and at most kHorizontalSpeed x the shear rate.
+constexpr std::size_t kHorizontalMean = 10;
+constexpr double kHorizontalGain = 0.5, kHorizontalSpeed = 0.5;
+constexpr double kBehind = 0.01;
+
+/// The plate's servo (PFC): v = G (sigma - target), G = alpha A / (k dt n),
+/// with sigma the plate force over the nominal area A = L W (the main fit's
+/// convention) and k the plate contacts' stiffness measured from their state,
+/// the sum over the plate's contact records of normal force / depth (at
+/// least kn), for a velocity held over n steps (PFC's G is for n = 1: one
+/// update per step; holding it n steps multiplies the loop gain by n, and
+/// above 2 the plate oscillates). Not kn x the contact records: the manifold
+/// law gives a body up to four records on a flat plate that share its force
+/// (a level face: 1.41 kn in all), which divided the gain by up to four and
+/// left loading unconverged. |v| is capped so the plate moves at most
+/// 2e-4 d50 per step.
 struct Servo {
   double area = 0, target = 0, alpha = 0.5, kn = 0, dt = 0, v_max = 0;
   int plate = -1;
   int hold = 1;  ///< steps between updates
-  int plate_contacts = 1;
+  double stiffness = 0;  ///< k [N/m]
+  int plate_bodies = 0, plate_contacts = 0;
 
   double stress(const World& w) const { return w.wall(plate).force.z() / area; }
-  void count_contacts(const World& w, std::vector<ContactRecord>& scratch) {
+  void measure(const World& w, std::vector<ContactRecord>& scratch) {
     w.contacts(scratch);
-    int n = 0;
-    for (const ContactRecord& c : scratch) n += c.wall && c.body_b == static_cast<std::uint32_t>(plate);
-    plate_contacts = std::max(1, n);
+    std::vector<std::uint32_t> bodies;
+    double k = 0;
+    for (const ContactRecord& c : scratch)
+      if (c.wall && c.body_b == static_cast<std::uint32_t>(plate)) {
+        bodies.push_back(c.body_a);
+        if (c.depth > 0) k += c.normal_force.norm() / c.depth;
+      }
+    plate_contacts = static_cast<int>(bodies.size());
+    std::sort(bodies.begin(), bodies.end());
+    plate_bodies = static_cast<int>(std::unique(bodies.begin(), bodies.end()) - bodies.begin());
+    stiffness = std::max(k, kn);
   }
+  double gain() const { return alpha * area / (stiffness * dt * hold); }
   void apply(World& w) const {
-    const double g = alpha * area / (plate_contacts * kn * dt * hold);
-    const double v = std::clamp(g * (stress(w) - target), -v_max, v_max);
+    const double v = std::clamp(gain() * (stress(w) - target), -v_max, v_max);
     w.set_wall_velocity(plate, Vec3(0, 0, v));
   }
 };
@@ -281,8 +358,6 @@ Vec3 force_across_plane(const World& w, const ShearBoxWalls& walls, const std::v
 
 }  // namespace
 
-constexpr std::int64_t kServoChunk = 10;
-
 StressRun start_normal_stress(const ShearTestSpec& spec, const PreparedSample& sample, double sigma_kpa) {
   StressRun run;
   run.world = sample.world;
@@ -296,7 +371,7 @@ StressRun start_normal_stress(const ShearTestSpec& spec, const PreparedSample& s
 namespace {
 
 Servo make_servo(const ShearTestSpec& spec, const PreparedSample& sample, const StressRun& run) {
-  Servo servo{spec.box.length * spec.box.width,
+  Servo servo{nominal_area(spec.box),
               run.result.normal_stress_kpa * 1e3,
               spec.servo_alpha,
               spec.material.kn,
@@ -304,8 +379,68 @@ Servo make_servo(const ShearTestSpec& spec, const PreparedSample& sample, const 
               2e-4 * sample.d50 / sample.dt,
               run.walls.plate,
               static_cast<int>(kServoChunk)};
-  servo.plate_contacts = run.plate_contacts;
+  servo.stiffness = run.plate_stiffness > 0 ? run.plate_stiffness : spec.material.kn;
   return servo;
+}
+
+/// The one servo step of loading and shearing: the bodies on the plate
+/// recounted every kRecountEvery steps of the stage, the plate's velocity set,
+/// kServoChunk steps taken. While loading, the lower half is servo-controlled along x too, to
+/// zero the horizontal force on the upper box (a laboratory box's halves are
+/// not held against each other before shearing): v = -G F_x / A, G half the
+/// plate's gain (the sample's shear stiffness is below the plate contacts'
+/// normal one, so the loop is more stable than the plate's).
+void servo_step(const ShearTestSpec& spec, const PreparedSample& sample, Servo& servo, StressRun& run,
+                std::int64_t stage_step, std::vector<ContactRecord>& scratch, const char* stage, bool loading) {
+  World& w = run.world;
+  if (stage_step % kRecountEvery == 0) servo.measure(w, scratch), run.plate_stiffness = servo.stiffness;
+  servo.apply(w);
+  if (loading && !run.recent.empty()) {
+    const std::size_t n = std::min<std::size_t>(kHorizontalMean, run.recent.size());
+    double fx = 0;
+    for (std::size_t i = run.recent.size() - n; i < run.recent.size(); ++i) fx += run.recent[i].shear_force / n;
+    const double rate = kHorizontalSpeed * shear_rate_for(spec, sample, w.wall(run.walls.plate).centre.z());
+    const double g = kHorizontalGain * servo.gain() / servo.area;
+    double v = std::clamp(-g * fx, -rate, rate);
+    // Behind (u < 0) the x sides' extensions stand |u| inside the other half
+    // (add_shear_box builds them for the shear direction): at most kBehind d50.
+    if (box_offset(w, run.walls, spec.box) + v * servo.hold * servo.dt < -kBehind * sample.d50) v = std::max(v, 0.0);
+    set_lower_box_velocity(w, run.walls, Vec3(v, 0, 0));
+  }
+  advance(w, kServoChunk, stage);
+}
+
+/// The loading criteria over the current window (StressRun::recent).
+LoadingReport judge_loading(const ShearTestSpec& spec, const PreparedSample& sample, const StressRun& run,
+                            const Servo& servo) {
+  LoadingReport rep;
+  rep.steps = run.loading_step;
+  rep.plate_bodies = servo.plate_bodies;
+  rep.plate_contacts = servo.plate_contacts;
+  rep.plate_stiffness = servo.stiffness;
+  const std::vector<StressRun::LoadSample>& win = run.recent;
+  if (win.empty()) return rep;
+  const double n = win.size(), a = nominal_area(spec.box);
+  double fz = 0, fx = 0, worst = 0;
+  for (const StressRun::LoadSample& x : win) {
+    fz += x.plate_force / n, fx += x.shear_force / n;
+    worst = std::max(worst, std::abs(x.plate_force / a - servo.target));
+  }
+  rep.window_s = (win.size() - 1) * kServoChunk * sample.dt;
+  rep.plate_stress_kpa = fz / a * 1e-3;
+  rep.shear_stress_kpa = fx / a * 1e-3;
+  rep.stress_error = std::abs(fz / a - servo.target) / servo.target;
+  rep.worst_stress_error = worst / servo.target;
+  const double rate = shear_rate_for(spec, sample, win.back().plate_z);
+  rep.plate_speed_ratio =
+      rep.window_s > 0 ? std::abs(win.back().plate_z - win.front().plate_z) / rep.window_s / rate : INFINITY;
+  rep.horizontal_force_ratio = fz > 0 ? std::abs(fx) / fz : INFINITY;
+  const std::size_t window = static_cast<std::size_t>(std::max<std::int64_t>(2, spec.servo_hold_steps / kServoChunk));
+  rep.converged = win.size() >= window && rep.stress_error < spec.servo_tolerance &&
+                  rep.worst_stress_error < 5 * spec.servo_tolerance &&
+                  rep.plate_speed_ratio < spec.loading_velocity_fraction &&
+                  rep.horizontal_force_ratio < spec.loading_horizontal_fraction;
+  return rep;
 }
 
 /// From loading to shearing: the upper box follows the loaded sample, the
@@ -314,11 +449,11 @@ void begin_shear(const ShearTestSpec& spec, const PreparedSample& sample, Stress
   const ShearBox& box = spec.box;
   World& w = run.world;
   StressResult& r = run.result;
-  r.loading_steps = run.loading_step;
-  r.loading_converged = run.loaded;
   run.plate_z0 = w.wall(run.walls.plate).centre.z();
+  run.offset0 = box_offset(w, run.walls, box);
+  r.loading.pre_shear_offset_m = run.offset0;
   r.height_after_loading = run.plate_z0;
-  r.void_ratio_after_loading = box.length * box.width * run.plate_z0 / sample.solid_volume - 1;
+  r.void_ratio_after_loading = nominal_area(box) * run.plate_z0 / sample.solid_volume - 1;
   const double top = run.plate_z0 + std::max(sample.d_max, 0.25 * (run.plate_z0 - box.lower_height));
   try {
     set_upper_wall_top(w, run.walls, box, top);
@@ -337,6 +472,17 @@ void begin_shear(const ShearTestSpec& spec, const PreparedSample& sample, Stress
   run.stage = StressRun::Stage::shear;
 }
 
+std::string loading_failure(const ShearTestSpec& spec, const LoadingReport& rep) {
+  std::ostringstream os;
+  os << "stage loading: the criteria were not met within loading.max_steps = " << spec.max_loading_steps
+     << " steps: plate stress " << rep.plate_stress_kpa << " kPa (error " << rep.stress_error << ", worst "
+     << rep.worst_stress_error << "; loading.tolerance " << spec.servo_tolerance << "), plate speed / shear rate "
+     << rep.plate_speed_ratio << " (loading.velocity_fraction " << spec.loading_velocity_fraction
+     << "), horizontal / plate force " << rep.horizontal_force_ratio << " (loading.horizontal_fraction "
+     << spec.loading_horizontal_fraction << ")";
+  return os.str();
+}
+
 }  // namespace
 
 bool continue_normal_stress(const ShearTestSpec& spec, const PreparedSample& sample, StressRun& run,
@@ -351,34 +497,40 @@ bool continue_normal_stress(const ShearTestSpec& spec, const PreparedSample& sam
   const ShearBox& box = spec.box;
   World& w = run.world;
   StressResult& r = run.result;
-  const double area = box.length * box.width;
   Servo servo = make_servo(spec, sample, run);
   std::vector<ContactRecord> scratch;
 
-  // Stage 3: loading. Loaded once the plate stress, averaged over a window of
-  // hold_steps, is within the tolerance of the target and no sample of the
-  // window is more than 5 tolerances off (the plate force of a few contacts
-  // is noisy).
-  const std::size_t window = static_cast<std::size_t>(std::max<std::int64_t>(1, spec.servo_hold_steps / kServoChunk));
+  // Stage 3: loading, until every criterion holds over the last window of
+  // hold_steps (judge_loading); the step cap is a failure of this stress.
+  const std::size_t window = static_cast<std::size_t>(std::max<std::int64_t>(2, spec.servo_hold_steps / kServoChunk));
   while (run.stage == StressRun::Stage::load) {
     if (run.loaded || run.loading_step >= spec.max_loading_steps) {
+      Servo probe = servo;  // the count at the end, for the report (the servo's own count is part of the state)
+      probe.measure(w, scratch);
+      r.loading = judge_loading(spec, sample, run, probe);
+      r.loading_steps = run.loading_step;
+      r.loading_converged = run.loaded;
+      if (!run.loaded) {
+        r.loading.pre_shear_offset_m = box_offset(w, run.walls, box);
+        r.failure = loading_failure(spec, r.loading);
+        run.plate_z0 = w.wall(run.walls.plate).centre.z();
+        r.height_after_loading = run.plate_z0;
+        r.void_ratio_after_loading = nominal_area(box) * run.plate_z0 / sample.solid_volume - 1;
+        run.stage = StressRun::Stage::done;
+        break;
+      }
       begin_shear(spec, sample, run);
       if (frame && spec.vtk_every > 0) frame(run, 0);
       break;
     }
     if (pause && pause()) return false;
-    if (run.loading_step % 200 == 0) servo.count_contacts(w, scratch), run.plate_contacts = servo.plate_contacts;
-    servo.apply(w);
-    advance(w, kServoChunk, "loading");
+    servo_step(spec, sample, servo, run, run.loading_step, scratch, "loading", true);
     run.loading_step += kServoChunk;
-    run.recent.push_back(servo.stress(w));
+    const BoxForces now = box_forces(w, run.walls);
+    run.recent.push_back({now.plate.z(), now.upper.x() + now.plate.x(), w.wall(run.walls.plate).centre.z()});
     if (run.recent.size() > window) run.recent.erase(run.recent.begin());
-    if (run.recent.size() == window) {
-      double mean = 0, worst = 0;
-      for (double x : run.recent) mean += x / window, worst = std::max(worst, std::abs(x - servo.target));
-      run.loaded = std::abs(mean - servo.target) < spec.servo_tolerance * servo.target &&
-                   worst < 5 * spec.servo_tolerance * servo.target;
-    }
+    if (run.recent.size() == window && run.loading_step % kRecountEvery == 0)
+      run.loaded = judge_loading(spec, sample, run, servo).converged;
     if (progress && run.loading_step % 1000 == 0) progress("load", run.loading_step, spec.max_loading_steps);
   }
 
@@ -386,6 +538,7 @@ bool continue_normal_stress(const ShearTestSpec& spec, const PreparedSample& sam
   // (sampled at every servo update): the force on a wall from a few contacts
   // is noisy.
   const double z_plane = box.lower_height + 0.5 * box.gap;
+  const double area = nominal_area(box);
   const std::int64_t every = std::max<std::int64_t>(kServoChunk, spec.output_every / kServoChunk * kServoChunk);
   std::vector<std::uint8_t> upper(w.body_count());
   while (run.stage == StressRun::Stage::shear) {
@@ -394,9 +547,7 @@ bool continue_normal_stress(const ShearTestSpec& spec, const PreparedSample& sam
       break;
     }
     if (pause && pause()) return false;
-    if (run.shear_step % 200 == 0) servo.count_contacts(w, scratch), run.plate_contacts = servo.plate_contacts;
-    servo.apply(w);
-    advance(w, kServoChunk, "shear");
+    servo_step(spec, sample, servo, run, run.shear_step, scratch, "shear", false);
     run.shear_step += kServoChunk;
     if (frame && spec.vtk_every > 0 && run.shear_step % spec.vtk_every < kServoChunk)
       frame(run, run.shear_step / spec.vtk_every);
@@ -406,25 +557,22 @@ bool continue_normal_stress(const ShearTestSpec& spec, const PreparedSample& sam
     if (run.shear_step % every != 0 && run.shear_step < run.shear_steps) continue;
     ShearRecord rec;
     rec.time = run.shear_step * sample.dt;
-    rec.shear_displacement = r.shear_rate * rec.time;
-    const double a = box.width * std::max(box.length - rec.shear_displacement, 1e-9 * box.length);
     const double n = run.interval_samples;
     const BoxForces f{run.interval.lower / n, run.interval.upper / n, run.interval.plate / n};
     run.interval = BoxForces{}, run.interval_samples = 0;
-    rec.shear_stress_kpa = (f.upper.x() + f.plate.x()) / a * 1e-3;
-    rec.plate_stress_kpa = f.plate.z() / area * 1e-3;
+    set_box_stresses(rec, box, r.shear_rate * rec.time, f.upper.x() + f.plate.x(), f.plate.z(), run.offset0);
     double upper_weight = 0;
     for (std::uint32_t i = 0; i < w.body_count(); ++i) {
       upper[i] = w.position(i).z() > z_plane;
       if (upper[i]) upper_weight += w.mass(i) * spec.gravity;
     }
     rec.wall_vertical_force = f.upper.z();
-    rec.plane_normal_stress_kpa = (f.plate.z() + f.upper.z() + upper_weight) / a * 1e-3;
-    rec.box_shear_stress_now_kpa = (now.upper.x() + now.plate.x()) / a * 1e-3;
+    rec.plane_normal_stress_kpa = (f.plate.z() + f.upper.z() + upper_weight) / area * 1e-3;
+    rec.box_shear_stress_now_kpa = (now.upper.x() + now.plate.x()) / area * 1e-3;
     const Vec3 across = force_across_plane(w, run.walls, upper, scratch);
-    rec.plane_shear_stress_now_kpa = across.x() / a * 1e-3;
-    rec.plane_normal_stress_now_kpa = across.z() / a * 1e-3;
-    rec.balance_normal_stress_now_kpa = (now.plate.z() + now.upper.z() + upper_weight) / a * 1e-3;
+    rec.plane_shear_stress_now_kpa = across.x() / area * 1e-3;
+    rec.plane_normal_stress_now_kpa = across.z() / area * 1e-3;
+    rec.balance_normal_stress_now_kpa = (now.plate.z() + now.upper.z() + upper_weight) / area * 1e-3;
     rec.vertical_displacement = w.wall(run.walls.plate).centre.z() - run.plate_z0;
     rec.coordination = w.coordination_number();
     rec.unbalanced_ratio = w.unbalanced_force_ratio();
@@ -436,27 +584,31 @@ bool continue_normal_stress(const ShearTestSpec& spec, const PreparedSample& sam
   return true;
 }
 
+void read_stress_curves(StressResult& r, const ShearTestSpec& spec) {
+  std::vector<double> d, tau, sigma, tau_c, sigma_c;
+  r.max_dilation_m = 0;
+  for (const ShearRecord& rec : r.series) {
+    d.push_back(rec.shear_displacement);
+    tau.push_back(rec.shear_stress_kpa), sigma.push_back(rec.plate_stress_kpa);
+    tau_c.push_back(rec.shear_stress_corrected_kpa), sigma_c.push_back(rec.plate_stress_corrected_kpa);
+    r.max_dilation_m = std::max(r.max_dilation_m, rec.vertical_displacement);
+  }
+  r.nominal = read_curve(d, tau, sigma, spec.peak_window, spec.residual_fraction);
+  r.corrected = read_curve(d, tau_c, sigma_c, spec.peak_window, spec.residual_fraction);
+  r.plane_normal_stress_at_peak_kpa = r.wall_vertical_force_at_peak = 0;
+  const std::size_t i0 = r.nominal.peak_first, i1 = r.nominal.peak_last;
+  for (std::size_t i = i0; i < i1; ++i) {
+    r.plane_normal_stress_at_peak_kpa += r.series[i].plane_normal_stress_kpa / double(i1 - i0);
+    r.wall_vertical_force_at_peak += r.series[i].wall_vertical_force / double(i1 - i0);
+  }
+}
+
 StressResult finish_normal_stress(const PreparedSample& sample, StressRun& run, const ShearTestSpec& spec) {
   StressResult r = std::move(run.result);
   r.steps = r.loading_steps + run.shear_steps;
   r.wall_s = run.elapsed_s;
   r.particle_steps_per_s = run.elapsed_s > 0 ? double(r.steps) * sample.particles / run.elapsed_s : 0;
-  double peak = -INFINITY;
-  for (const ShearRecord& rec : r.series) {
-    if (rec.shear_stress_kpa > peak) {
-      peak = rec.shear_stress_kpa;
-      r.peak_shear_stress_kpa = rec.shear_stress_kpa;
-      r.peak_shear_displacement_m = rec.shear_displacement;
-      r.plane_normal_stress_at_peak_kpa = rec.plane_normal_stress_kpa;
-      r.wall_vertical_force_at_peak = rec.wall_vertical_force;
-    }
-    r.max_dilation_m = std::max(r.max_dilation_m, rec.vertical_displacement);
-  }
-  double tail = 0;
-  int n = 0;
-  for (const ShearRecord& rec : r.series)
-    if (rec.shear_displacement >= 0.8 * spec.max_shear_displacement) tail += rec.shear_stress_kpa, ++n;
-  r.residual_shear_stress_kpa = n ? tail / n : r.peak_shear_stress_kpa;
+  read_stress_curves(r, spec);
   if (!r.series.empty() && run.max_work > 0) r.energy_balance_error = std::abs(r.series.back().energy.balance) / run.max_work;
   return r;
 }

@@ -201,7 +201,7 @@ bool read_results(const fs::path& run_dir, StudyRun& r) {
       return static_cast<std::size_t>(it - columns.begin());
     };
     const std::size_t cx = col("shear_displacement_m"), ch = col("vertical_displacement_m");
-    const std::size_t ct = col("shear_stress_kpa"), cs = col("plate_stress_kpa");
+    const std::size_t ct = col("shear_stress_nominal_kpa"), cs = col("plate_stress_nominal_kpa");
     std::vector<double> x, h, tau, sig;
     while (std::getline(s, line)) {
       std::stringstream ss(line);

@@ -38,7 +38,7 @@ inline ShearTestSpec tiny_spec(const std::string& library, std::vector<double> s
   s.growth_steps = 2000;
   s.max_settle_steps = 60000;
   s.settle_unbalanced_ratio = 0.02;
-  s.max_loading_steps = 30000;
+  s.max_loading_steps = 100000;
   s.servo_hold_steps = 500;
   s.output_every = 100;
   s.threads = 2;

@@ -24,7 +24,11 @@ ShearTestSpec spec() {
   s.growth_steps = 1000;
   s.max_settle_steps = 40000;
   s.settle_unbalanced_ratio = 0.05;
-  s.max_loading_steps = 6000;
+  // Loading judged on the plate stress alone (the other criteria would
+  // outlast the stops): the test is about resuming, in both stages.
+  s.loading_velocity_fraction = 1e9;
+  s.loading_horizontal_fraction = 1e9;
+  s.max_loading_steps = 20000;
   s.threads = 1;
   return s;
 }
@@ -52,7 +56,7 @@ TEST(ShearCheckpoint, StopSaveLoadContinueIsBitwiseTheSame) {
   StressRun run = start_normal_stress(sp, sample, 100);
   const std::string path = temp("run");
   int calls = 0, stops = 0;
-  std::vector<int> at{37, 60, 150, 250, 400};
+  std::vector<int> at{37, 60, 150, 250, 400, 300, 100, 100};
   bool saw_load = false, saw_shear = false;
   while (!continue_normal_stress(sp, sample, run, {}, [&] {
     ++calls;

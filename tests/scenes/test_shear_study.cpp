@@ -72,7 +72,7 @@ TEST_P(ShearStudy, AllStagesRunAndTheTwoMeasurementsAgree) {
   EXPECT_NEAR(mean(r.series, &ShearRecord::balance_normal_stress_now_kpa),
               mean(r.series, &ShearRecord::plane_normal_stress_now_kpa), 5.0);
   // Figures are finite and inside their physical ranges.
-  EXPECT_GT(r.peak_shear_stress_kpa, 0);
+  EXPECT_GT(r.nominal.peak_shear_stress_kpa, 0);
   EXPECT_GT(r.void_ratio_after_loading, 0);
   EXPECT_LT(r.inertial_number, 1e-3);
   for (const ShearRecord& row : r.series) ASSERT_TRUE(std::isfinite(row.shear_stress_kpa));
@@ -96,7 +96,8 @@ TEST(ShearRun, WritesEveryOutputAndRefusesToOverwrite) {
   // Two points: the line passes through both.
   const double k = std::tan(r.mohr_coulomb.friction_angle_deg * M_PI / 180);
   for (const StressResult& t : r.tests)
-    EXPECT_NEAR(r.mohr_coulomb.cohesion_kpa + k * t.normal_stress_kpa, t.peak_shear_stress_kpa, 1e-9);
+    EXPECT_NEAR(r.mohr_coulomb.cohesion_kpa + k * t.nominal.normal_stress_at_peak_kpa, t.nominal.peak_shear_stress_kpa,
+                1e-9);
   for (const char* f : {"summary.json", "stress_50kpa.csv", "stress_100kpa.csv", "shear_curves.svg", "dilation.svg",
                         "mohr_coulomb.svg", "prepared.vtp"})
     EXPECT_TRUE(fs::exists(fs::path(opt.out_dir) / f)) << f;
@@ -142,7 +143,7 @@ TEST(ShearRun, WritesEveryOutputAndRefusesToOverwrite) {
   const ShearRunResult m = merge_shear_runs(dirs, merged_dir, false);
   ASSERT_EQ(m.tests.size(), 2u);
   // Each stress's run does not depend on which others ran beside it.
-  for (int i = 0; i < 2; ++i) EXPECT_EQ(m.tests[i].peak_shear_stress_kpa, r.tests[i].peak_shear_stress_kpa);
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(m.tests[i].nominal.peak_shear_stress_kpa, r.tests[i].nominal.peak_shear_stress_kpa);
   EXPECT_EQ(m.mohr_coulomb.friction_angle_deg, r.mohr_coulomb.friction_angle_deg);
   for (const auto& d : dirs) fs::remove_all(d);
   fs::remove_all(merged_dir);

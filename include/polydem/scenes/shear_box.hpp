@@ -52,6 +52,10 @@ void set_upper_wall_top(World& world, ShearBoxWalls& walls, const ShearBox& box,
 /// Adds the plate at height z [m], facing down, covering L x W, with `friction`.
 void add_plate(World& world, ShearBoxWalls& walls, const ShearBox& box, double z, double friction);
 
+/// The halves' offset u [m]: how far the lower half has moved along +x since
+/// add_shear_box.
+double box_offset(const World& world, const ShearBoxWalls& walls, const ShearBox& box);
+
 /// Sets the velocity of the whole lower half [m/s].
 void set_lower_box_velocity(World& world, const ShearBoxWalls& walls, const Vec3& v);
 

@@ -40,8 +40,13 @@ struct ShearRunResult {
   PreparedSample sample_info;  ///< the prepared sample (its World is not kept: empty)
   std::vector<StressResult> tests;
   bool has_fit = false;
-  MohrCoulombFit mohr_coulomb;              ///< peak shear stress vs nominal (plate) stress
-  MohrCoulombFit mohr_coulomb_force_balance;  ///< peak vs the shear plane's normal stress from the force balance
+  /// The main fit: windowed peak shear stress vs the plate stress over the
+  /// same window, both on the nominal area L W (the paper's convention).
+  MohrCoulombFit mohr_coulomb;
+  /// The same on the corrected area W (L - d) for both stresses.
+  MohrCoulombFit mohr_coulomb_corrected;
+  /// Nominal peak vs the shear plane's normal stress from the force balance (L W).
+  MohrCoulombFit mohr_coulomb_force_balance;
   std::vector<std::string> warnings;
   std::string summary_path;
   double wall_s = 0;
@@ -51,6 +56,10 @@ struct ShearRunResult {
     return n;
   }
 };
+
+/// The three fits of the tests without a failure (has_fit: at least two
+/// distinct normal stresses), from each test's curve figures.
+void fit_strength(ShearRunResult& r);
 
 /// Runs the study into options.out_dir and writes every output atomically.
 /// Checkpoints go to out_dir/checkpoints/ (the prepared sample once, each

@@ -50,6 +50,11 @@ struct ShearTestSpec {
   double shear_rate = 0;
   double target_inertial_number = 5e-4;
   double max_shear_displacement = 0.03;   ///< [m]
+  /// Peak = the largest mean of the shear stress over a moving window of this
+  /// much shear displacement [m] (test.peak_window).
+  double peak_window = 5e-4;
+  /// Residual = the mean over the last this fraction of the displacement (test.residual_fraction).
+  double residual_fraction = 0.1;
 
   // Packing and growth (stages 1-2).
   double initial_scale = 0.5;     ///< particles placed at this fraction of their size, then grown
@@ -65,9 +70,19 @@ struct ShearTestSpec {
   StageDamping growth_damping{0.7, 0.5};
 
   // Loading and shearing (stages 3-4).
-  double servo_alpha = 0.5;        ///< PFC servo gain factor: G = alpha A / (k_total dt)
-  double servo_tolerance = 0.02;   ///< loading ends once |sigma - target| < this * target ...
-  int servo_hold_steps = 2000;     ///< ... for this many consecutive steps
+  /// PFC servo gain factor: G = alpha A / (k dt), k the plate contacts'
+  /// measured stiffness (sum of normal force / depth).
+  double servo_alpha = 0.5;
+  /// Loading ends once, over a window of servo_hold_steps steps, the mean
+  /// plate stress is within this x target (every sample within 5 x this) ...
+  double servo_tolerance = 0.02;
+  int servo_hold_steps = 2000;
+  /// ... the plate's mean speed over the window is below this x the shear rate ...
+  double loading_velocity_fraction = 0.05;
+  /// ... and the mean horizontal force on the upper box (sides and plate) is
+  /// below this x the mean plate force.
+  double loading_horizontal_fraction = 0.02;
+  /// Loading that has not met the criteria by then fails (that stress is not sheared).
   int max_loading_steps = 100000;
   StageDamping loading_damping{0.7, 0.5};
   StageDamping shear_damping{0.0, 0.3};
