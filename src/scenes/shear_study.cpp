@@ -277,7 +277,7 @@ CurveFigures read_curve(const std::vector<double>& d, const std::vector<double>&
 namespace {
 
 constexpr std::int64_t kServoChunk = 10;
-constexpr std::int64_t kRecountEvery = 200;  ///< steps between counts of the bodies on the plate
+constexpr std::int64_t kJudgeEvery = 200;  ///< loading steps between judgements of its criteria
 /// The lower half's x servo while loading acts on the mean horizontal force
 /// of the last kHorizontalMean updates (one update's force from a few
 /// contacts is noise, and chasing it shakes the sample), with kHorizontalGain
@@ -383,17 +383,19 @@ Servo make_servo(const ShearTestSpec& spec, const PreparedSample& sample, const 
   return servo;
 }
 
-/// The one servo step of loading and shearing: the bodies on the plate
-/// recounted every kRecountEvery steps of the stage, the plate's velocity set,
-/// kServoChunk steps taken. While loading, the lower half is servo-controlled along x too, to
+/// The one servo step of loading and shearing: the plate contacts' stiffness
+/// measured (every update: a count kept for 200 steps, as before, let a plate
+/// that met a whole layer of bodies at once move with the gain of one, and
+/// bounce), the plate's velocity set, kServoChunk steps taken. While loading, the lower half is servo-controlled along x too, to
 /// zero the horizontal force on the upper box (a laboratory box's halves are
 /// not held against each other before shearing): v = -G F_x / A, G half the
 /// plate's gain (the sample's shear stiffness is below the plate contacts'
 /// normal one, so the loop is more stable than the plate's).
 void servo_step(const ShearTestSpec& spec, const PreparedSample& sample, Servo& servo, StressRun& run,
-                std::int64_t stage_step, std::vector<ContactRecord>& scratch, const char* stage, bool loading) {
+                std::vector<ContactRecord>& scratch, const char* stage, bool loading) {
   World& w = run.world;
-  if (stage_step % kRecountEvery == 0) servo.measure(w, scratch), run.plate_stiffness = servo.stiffness;
+  servo.measure(w, scratch);
+  run.plate_stiffness = servo.stiffness;
   servo.apply(w);
   if (loading && !run.recent.empty()) {
     const std::size_t n = std::min<std::size_t>(kHorizontalMean, run.recent.size());
@@ -524,12 +526,12 @@ bool continue_normal_stress(const ShearTestSpec& spec, const PreparedSample& sam
       break;
     }
     if (pause && pause()) return false;
-    servo_step(spec, sample, servo, run, run.loading_step, scratch, "loading", true);
+    servo_step(spec, sample, servo, run, scratch, "loading", true);
     run.loading_step += kServoChunk;
     const BoxForces now = box_forces(w, run.walls);
     run.recent.push_back({now.plate.z(), now.upper.x() + now.plate.x(), w.wall(run.walls.plate).centre.z()});
     if (run.recent.size() > window) run.recent.erase(run.recent.begin());
-    if (run.recent.size() == window && run.loading_step % kRecountEvery == 0)
+    if (run.recent.size() == window && run.loading_step % kJudgeEvery == 0)
       run.loaded = judge_loading(spec, sample, run, servo).converged;
     if (progress && run.loading_step % 1000 == 0) progress("load", run.loading_step, spec.max_loading_steps);
   }
@@ -547,7 +549,7 @@ bool continue_normal_stress(const ShearTestSpec& spec, const PreparedSample& sam
       break;
     }
     if (pause && pause()) return false;
-    servo_step(spec, sample, servo, run, run.shear_step, scratch, "shear", false);
+    servo_step(spec, sample, servo, run, scratch, "shear", false);
     run.shear_step += kServoChunk;
     if (frame && spec.vtk_every > 0 && run.shear_step % spec.vtk_every < kServoChunk)
       frame(run, run.shear_step / spec.vtk_every);

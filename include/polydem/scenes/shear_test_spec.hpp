@@ -71,8 +71,11 @@ struct ShearTestSpec {
 
   // Loading and shearing (stages 3-4).
   /// PFC servo gain factor: G = alpha A / (k dt), k the plate contacts'
-  /// measured stiffness (sum of normal force / depth).
-  double servo_alpha = 0.5;
+  /// measured stiffness (sum of normal force / depth). 0.3: on the tiny
+  /// scene (polyhedra, manifold law, 100 kPa) the plate stress while shearing
+  /// ranged over 91-169 kPa (113 over the peak window) at 0.5, 81-101 kPa
+  /// (100.3) at 0.3.
+  double servo_alpha = 0.3;
   /// Loading ends once, over a window of servo_hold_steps steps, the mean
   /// plate stress is within this x target (every sample within 5 x this) ...
   double servo_tolerance = 0.02;
