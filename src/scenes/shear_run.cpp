@@ -126,16 +126,16 @@ class ResultFiles {
 void write_csv(const StressResult& r, const std::string& path, ResultFiles& files) {
   auto& o = files.add(path);
   o.precision(10);
-  o << "time_s,shear_displacement_m,shear_force_n,plate_force_n,shear_stress_nominal_kpa,plate_stress_nominal_kpa,"
-       "shear_stress_corrected_kpa,plate_stress_corrected_kpa,plane_normal_stress_nominal_kpa,"
+  o << "time_s,shear_displacement_m,shear_stress_nominal_kpa,plate_stress_nominal_kpa,shear_stress_corrected_kpa,"
+       "plate_stress_corrected_kpa,shear_force_n,plate_force_n,plane_normal_stress_nominal_kpa,"
        "wall_vertical_force_n,vertical_displacement_m,box_shear_stress_now_kpa,plane_shear_stress_now_kpa,"
        "balance_normal_stress_now_kpa,plane_normal_stress_now_kpa,coordination,unbalanced_ratio,kinetic_j,elastic_j,"
        "friction_dissipated_j,damping_dissipated_j,work_walls_j,energy_balance_j\n";
   for (const ShearRecord& s : r.series) {
     const EnergyTerms& e = s.energy;
-    o << s.time << ',' << s.shear_displacement << ',' << s.shear_force << ',' << s.plate_force << ','
-      << s.shear_stress_kpa << ',' << s.plate_stress_kpa << ',' << s.shear_stress_corrected_kpa << ','
-      << s.plate_stress_corrected_kpa << ',' << s.plane_normal_stress_kpa << ',' << s.wall_vertical_force << ','
+    o << s.time << ',' << s.shear_displacement << ',' << s.shear_stress_kpa << ',' << s.plate_stress_kpa << ','
+      << s.shear_stress_corrected_kpa << ',' << s.plate_stress_corrected_kpa << ',' << s.shear_force << ','
+      << s.plate_force << ',' << s.plane_normal_stress_kpa << ',' << s.wall_vertical_force << ','
       << s.vertical_displacement << ',' << s.box_shear_stress_now_kpa << ',' << s.plane_shear_stress_now_kpa << ','
       << s.balance_normal_stress_now_kpa << ',' << s.plane_normal_stress_now_kpa << ',' << s.coordination << ','
       << s.unbalanced_ratio << ',' << e.kinetic() << ',' << e.elastic() << ',' << e.friction_dissipated << ','
@@ -200,15 +200,16 @@ LoadingReport loading_from_json(const nlohmann::json& j) {
 }
 
 /// A test's JSON: the main (nominal-area) figures at the top level, where
-/// readers of earlier summaries find them, and both conventions labelled.
+/// readers of earlier summaries find them (first: the keys are written in
+/// sorted order, and the labelled objects of both conventions sort after them).
 nlohmann::json test_json(const StressResult& r) {
   return {{"normal_stress_kpa", r.normal_stress_kpa},
           {"stress_area", kNominalArea},
           {"peak_shear_stress_kpa", r.nominal.peak_shear_stress_kpa},
           {"peak_shear_displacement_m", r.nominal.peak_shear_displacement_m},
           {"residual_shear_stress_kpa", r.nominal.residual_shear_stress_kpa},
-          {"nominal_area", curve_json(r.nominal, kNominalArea)},
-          {"corrected_area", curve_json(r.corrected, kCorrectedArea)},
+          {"stresses_nominal_area", curve_json(r.nominal, kNominalArea)},
+          {"stresses_corrected_area", curve_json(r.corrected, kCorrectedArea)},
           {"plane_normal_stress_at_peak_kpa", r.plane_normal_stress_at_peak_kpa},
           {"wall_vertical_force_at_peak_n", r.wall_vertical_force_at_peak},
           {"max_dilation_m", r.max_dilation_m},
@@ -231,8 +232,8 @@ nlohmann::json test_json(const StressResult& r) {
 StressResult test_from_json(const nlohmann::json& j) {
   StressResult r;
   r.normal_stress_kpa = j.at("normal_stress_kpa").get<double>();
-  r.nominal = curve_from_json(j.at("nominal_area"));
-  r.corrected = curve_from_json(j.at("corrected_area"));
+  r.nominal = curve_from_json(j.at("stresses_nominal_area"));
+  r.corrected = curve_from_json(j.at("stresses_corrected_area"));
   r.plane_normal_stress_at_peak_kpa = j.at("plane_normal_stress_at_peak_kpa").get<double>();
   r.wall_vertical_force_at_peak = j.at("wall_vertical_force_at_peak_n").get<double>();
   r.max_dilation_m = j.at("max_dilation_m").get<double>();
@@ -397,15 +398,18 @@ void fit_strength(ShearRunResult& r) {
     sc.push_back(x.corrected.normal_stress_at_peak_kpa), tc.push_back(x.corrected.peak_shear_stress_kpa);
     sb.push_back(x.plane_normal_stress_at_peak_kpa);
   }
-  std::vector<double> distinct;
+  auto lines = [](std::vector<double> x) {  // a line needs two distinct abscissae
+    std::sort(x.begin(), x.end());
+    return std::unique(x.begin(), x.end()) - x.begin() >= 2;
+  };
+  std::vector<double> targets;
   for (const StressResult& x : r.tests)
-    if (x.failure.empty()) distinct.push_back(x.normal_stress_kpa);
-  std::sort(distinct.begin(), distinct.end());
-  r.has_fit = std::unique(distinct.begin(), distinct.end()) - distinct.begin() >= 2;
+    if (x.failure.empty()) targets.push_back(x.normal_stress_kpa);
+  r.has_fit = lines(targets) && lines(s) && lines(sc);
   if (!r.has_fit) return;
   r.mohr_coulomb = fit_mohr_coulomb(s, t);
   r.mohr_coulomb_corrected = fit_mohr_coulomb(sc, tc);
-  r.mohr_coulomb_force_balance = fit_mohr_coulomb(sb, t);
+  if (lines(sb)) r.mohr_coulomb_force_balance = fit_mohr_coulomb(sb, t);
 }
 
 std::string resume_scene(const std::string& run_dir, std::string* library, std::vector<double>* stresses,

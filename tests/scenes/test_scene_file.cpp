@@ -112,3 +112,37 @@ TEST(SceneFile, OverridesReplaceKeysWithTheFilesChecks) {
   }
   std::remove(path.c_str());
 }
+
+TEST(SceneFile, MeasurementKeysAreReadAndCheckedNamingFileKeyValueAndRange) {
+  const std::string lib = "[library]\npath = \"x.polylib\"\n";
+  const std::string path = write_scene("measurement_scene.toml", lib +
+                                           "[test]\nmax_shear_displacement = 0.006\npeak_window = 0.001\n"
+                                           "residual_fraction = 0.2\n[loading]\nvelocity_fraction = 0.01\n"
+                                           "horizontal_fraction = 0.05\n");
+  const ShearTestSpec s = read_shear_test_spec(path);
+  EXPECT_DOUBLE_EQ(s.peak_window, 0.001);
+  EXPECT_DOUBLE_EQ(s.residual_fraction, 0.2);
+  EXPECT_DOUBLE_EQ(s.loading_velocity_fraction, 0.01);
+  EXPECT_DOUBLE_EQ(s.loading_horizontal_fraction, 0.05);
+  std::remove(path.c_str());
+  const ShearTestSpec d = read_shear_test_spec(write_scene("default_scene.toml", lib));
+  EXPECT_DOUBLE_EQ(d.peak_window, 5e-4);
+  EXPECT_DOUBLE_EQ(d.residual_fraction, 0.1);
+  const auto has = [](const std::string& what, const std::string& part) {
+    return what.find(part) != std::string::npos;
+  };
+  std::string e = error_of(lib + "[test]\npeak_window = -0.001\n");
+  EXPECT_TRUE(has(e, "bad_scene.toml: test.peak_window: value -0.001 out of range: expected (0, inf]")) << e;
+  e = error_of(lib + "[test]\nmax_shear_displacement = 0.004\npeak_window = 0.005\n");
+  EXPECT_TRUE(has(e, "test.peak_window: value 0.005 exceeds test.max_shear_displacement = 0.004")) << e;
+  e = error_of(lib + "[test]\nresidual_fraction = 0\n");
+  EXPECT_TRUE(has(e, "test.residual_fraction: value 0 out of range: expected (0, 1]")) << e;
+  e = error_of(lib + "[test]\nresidual_fraction = 1.5\n");
+  EXPECT_TRUE(has(e, "test.residual_fraction: value 1.5 out of range")) << e;
+  e = error_of(lib + "[loading]\nvelocity_fraction = 0\n");
+  EXPECT_TRUE(has(e, "loading.velocity_fraction: value 0 out of range: expected (0, inf]")) << e;
+  e = error_of(lib + "[loading]\nhorizontal_fraction = \"small\"\n");
+  EXPECT_TRUE(has(e, "loading.horizontal_fraction: expected a number")) << e;
+  e = error_of(lib + "[test]\npeak_windw = 0.001\n");
+  EXPECT_TRUE(has(e, "did you mean 'test.peak_window'?")) << e;
+}
