@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numeric>
 
 #include "polydem/gradation/generator.hpp"
@@ -54,7 +55,11 @@ TEST_P(ShearStudy, AllStagesRunAndTheTwoMeasurementsAgree) {
   EXPECT_GT(sample.height, spec.box.lower_height);
   EXPECT_LT(sample.height, spec.box.height() * spec.placement_height_factor);
   const StressResult r = run_normal_stress(spec, sample, 100, {});
-  ASSERT_TRUE(r.loading_converged) << "servo did not converge in " << r.loading_steps << " steps";
+  ASSERT_TRUE(r.loading_converged) << r.failure;
+  // Loaded at rest with no horizontal force on the upper box: the curve
+  // starts at zero (within the criterion, 2 % of the plate stress).
+  EXPECT_LT(std::abs(r.loading.shear_stress_kpa), 0.02 * r.loading.plate_stress_kpa);
+  EXPECT_GT(r.loading.plate_bodies, 0);
   ASSERT_GT(r.series.size(), 10u);
   // The servo holds the plate at the normal stress: mean within 5 %.
   EXPECT_NEAR(mean(r.series, &ShearRecord::plate_stress_kpa), 100, 5);
@@ -117,6 +122,19 @@ TEST(ShearRun, WritesEveryOutputAndRefusesToOverwrite) {
     EXPECT_GE(frames, 2) << pvd;
   }
   EXPECT_FALSE(fs::exists(fs::path(opt.out_dir) / "checkpoints")) << "checkpoints of a finished run are removed";
+  // Both area conventions are labelled in the summary, the CSV and the plots.
+  const auto text = [&](const char* f) {
+    std::ifstream in(fs::path(opt.out_dir) / f);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const char* label : {"\"mohr_coulomb_corrected_area\"", "\"stresses_corrected_area\"",
+                            "nominal L W (shear and normal stress)", "corrected W (L - d) (shear and normal stress)"})
+    EXPECT_NE(text("summary.json").find(label), std::string::npos) << label;
+  for (const char* col : {"shear_stress_nominal_kpa", "plate_stress_nominal_kpa", "shear_stress_corrected_kpa",
+                          "plate_stress_corrected_kpa"})
+    EXPECT_NE(text("stress_50kpa.csv").find(col), std::string::npos) << col;
+  EXPECT_NE(text("mohr_coulomb.svg").find("corrected area"), std::string::npos);
+  EXPECT_NE(text("shear_curves.svg").find("corrected area"), std::string::npos);
   const auto before = fs::last_write_time(fs::path(opt.out_dir) / "summary.json");
   EXPECT_THROW(run_shear_test(spec, opt), std::invalid_argument);
   EXPECT_EQ(fs::last_write_time(fs::path(opt.out_dir) / "summary.json"), before);
