@@ -280,8 +280,14 @@ constexpr std::int64_t kServoChunk = 10;
 constexpr std::int64_t kJudgeEvery = 200;  ///< loading steps between judgements of its criteria
 /// The lower half's x servo while loading acts on the mean horizontal force
 /// of the last kHorizontalMean updates (one update's force from a few
-/// contacts is noise, and chasing it shakes the sample), with kHorizontalGain
-/// x the plate's gain and at most kHorizontalSpeed x the shear rate.
+/// contacts is noise), with kHorizontalGain x the plate's gain and at most
+/// kHorizontalSpeed x the shear rate, and keeps the lower half at most
+/// kBehind d50 behind the upper one (u >= -kBehind d50): the x sides'
+/// extensions are built for u >= 0 (add_shear_box), and behind, the upper
+/// x = 0 side's stands |u| inside the lower half. Moving the extensions to the
+/// other sides as u changes sign was tried: each switch put a wall into or
+/// took one from the bodies against the sides at once, and the loading never
+/// came to rest.
 constexpr std::size_t kHorizontalMean = 10;
 constexpr double kHorizontalGain = 0.5, kHorizontalSpeed = 0.5;
 constexpr double kBehind = 0.01;
