@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numeric>
 
 #include "polydem/gradation/generator.hpp"
@@ -54,7 +55,11 @@ TEST_P(ShearStudy, AllStagesRunAndTheTwoMeasurementsAgree) {
   EXPECT_GT(sample.height, spec.box.lower_height);
   EXPECT_LT(sample.height, spec.box.height() * spec.placement_height_factor);
   const StressResult r = run_normal_stress(spec, sample, 100, {});
-  ASSERT_TRUE(r.loading_converged) << "servo did not converge in " << r.loading_steps << " steps";
+  ASSERT_TRUE(r.loading_converged) << r.failure;
+  // Loaded at rest with no horizontal force on the upper box: the curve
+  // starts at zero (within the criterion, 2 % of the plate stress).
+  EXPECT_LT(std::abs(r.loading.shear_stress_kpa), 0.02 * r.loading.plate_stress_kpa);
+  EXPECT_GT(r.loading.plate_bodies, 0);
   ASSERT_GT(r.series.size(), 10u);
   // The servo holds the plate at the normal stress: mean within 5 %.
   EXPECT_NEAR(mean(r.series, &ShearRecord::plate_stress_kpa), 100, 5);
@@ -72,7 +77,7 @@ TEST_P(ShearStudy, AllStagesRunAndTheTwoMeasurementsAgree) {
   EXPECT_NEAR(mean(r.series, &ShearRecord::balance_normal_stress_now_kpa),
               mean(r.series, &ShearRecord::plane_normal_stress_now_kpa), 5.0);
   // Figures are finite and inside their physical ranges.
-  EXPECT_GT(r.peak_shear_stress_kpa, 0);
+  EXPECT_GT(r.nominal.peak_shear_stress_kpa, 0);
   EXPECT_GT(r.void_ratio_after_loading, 0);
   EXPECT_LT(r.inertial_number, 1e-3);
   for (const ShearRecord& row : r.series) ASSERT_TRUE(std::isfinite(row.shear_stress_kpa));
@@ -96,7 +101,8 @@ TEST(ShearRun, WritesEveryOutputAndRefusesToOverwrite) {
   // Two points: the line passes through both.
   const double k = std::tan(r.mohr_coulomb.friction_angle_deg * M_PI / 180);
   for (const StressResult& t : r.tests)
-    EXPECT_NEAR(r.mohr_coulomb.cohesion_kpa + k * t.normal_stress_kpa, t.peak_shear_stress_kpa, 1e-9);
+    EXPECT_NEAR(r.mohr_coulomb.cohesion_kpa + k * t.nominal.normal_stress_at_peak_kpa, t.nominal.peak_shear_stress_kpa,
+                1e-9);
   for (const char* f : {"summary.json", "stress_50kpa.csv", "stress_100kpa.csv", "shear_curves.svg", "dilation.svg",
                         "mohr_coulomb.svg", "prepared.vtp"})
     EXPECT_TRUE(fs::exists(fs::path(opt.out_dir) / f)) << f;
@@ -116,6 +122,19 @@ TEST(ShearRun, WritesEveryOutputAndRefusesToOverwrite) {
     EXPECT_GE(frames, 2) << pvd;
   }
   EXPECT_FALSE(fs::exists(fs::path(opt.out_dir) / "checkpoints")) << "checkpoints of a finished run are removed";
+  // Both area conventions are labelled in the summary, the CSV and the plots.
+  const auto text = [&](const char* f) {
+    std::ifstream in(fs::path(opt.out_dir) / f);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const char* label : {"\"mohr_coulomb_corrected_area\"", "\"stresses_corrected_area\"",
+                            "nominal L W (shear and normal stress)", "corrected W (L - d) (shear and normal stress)"})
+    EXPECT_NE(text("summary.json").find(label), std::string::npos) << label;
+  for (const char* col : {"shear_stress_nominal_kpa", "plate_stress_nominal_kpa", "shear_stress_corrected_kpa",
+                          "plate_stress_corrected_kpa"})
+    EXPECT_NE(text("stress_50kpa.csv").find(col), std::string::npos) << col;
+  EXPECT_NE(text("mohr_coulomb.svg").find("corrected area"), std::string::npos);
+  EXPECT_NE(text("shear_curves.svg").find("corrected area"), std::string::npos);
   const auto before = fs::last_write_time(fs::path(opt.out_dir) / "summary.json");
   EXPECT_THROW(run_shear_test(spec, opt), std::invalid_argument);
   EXPECT_EQ(fs::last_write_time(fs::path(opt.out_dir) / "summary.json"), before);
@@ -142,7 +161,7 @@ TEST(ShearRun, WritesEveryOutputAndRefusesToOverwrite) {
   const ShearRunResult m = merge_shear_runs(dirs, merged_dir, false);
   ASSERT_EQ(m.tests.size(), 2u);
   // Each stress's run does not depend on which others ran beside it.
-  for (int i = 0; i < 2; ++i) EXPECT_EQ(m.tests[i].peak_shear_stress_kpa, r.tests[i].peak_shear_stress_kpa);
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(m.tests[i].nominal.peak_shear_stress_kpa, r.tests[i].nominal.peak_shear_stress_kpa);
   EXPECT_EQ(m.mohr_coulomb.friction_angle_deg, r.mohr_coulomb.friction_angle_deg);
   for (const auto& d : dirs) fs::remove_all(d);
   fs::remove_all(merged_dir);
