@@ -3,8 +3,9 @@
 //   polyshear merge RUNDIR... -o OUTDIR [--force]
 //   polyshear compare SCENE.toml --polyhedron LIB --sphere LIB [--clump LIB] -o OUTDIR
 //   polyshear study STUDY.toml -o OUTDIR [--jobs N] [--knob NAME]...
-// The pipeline lives in scenes/shear_run.hpp; this tool parses the command
-// line and prints what the run did.
+// The pipeline lives in scenes/shear_run.hpp and the study in
+// scenes/trade_study.hpp; this tool parses the command line, runs the study's
+// programs (polyshear_study.cpp) and prints what the run did.
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "polydem/scenes/shear_run.hpp"
 #include "polydem/scenes/shear_test_spec.hpp"
 #include "polydem/scenes/trade_study.hpp"
+#include "polyshear_study.hpp"
 
 using namespace polydem;
 
@@ -96,9 +98,9 @@ int main(int argc, char** argv) {
   return cli::run_tool("polyshear", app, argc, argv, [&] {
     if (study->parsed()) {
       const TradeStudySpec spec = read_trade_study(study_file);
-      study_opt.bin_dir = std::filesystem::canonical("/proc/self/exe").parent_path().string();
+      cli::ProcessLauncher launcher(std::filesystem::canonical("/proc/self/exe").parent_path().string());
       study_opt.progress = !quiet;
-      const TradeStudyResult r = run_trade_study(spec, study_opt);
+      const TradeStudyResult r = run_trade_study(spec, study_opt, launcher);
       std::size_t failed = 0;
       for (const StudyRun& run : r.runs) failed += !run.ok;
       if (!quiet)

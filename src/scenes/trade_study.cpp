@@ -1,18 +1,9 @@
 #include "polydem/scenes/trade_study.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-
 #include <algorithm>
 #include <charconv>
 #include <chrono>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -24,8 +15,6 @@
 #include "polydem/io/atomic_file.hpp"
 #include "polydem/io/svg_plot.hpp"
 #include "toml_file.hpp"
-
-extern char** environ;
 
 namespace polydem {
 namespace fs = std::filesystem;
@@ -91,45 +80,6 @@ std::string slug(const std::string& s) {
   }
   while (!out.empty() && out.back() == '_') out.pop_back();
   return out.empty() ? "setting" : out;
-}
-
-// ---------------------------------------------------------------- processes
-
-struct Child {
-  pid_t pid = -1;
-  std::chrono::steady_clock::time_point start;
-};
-
-/// Starts argv[0] with stdout and stderr appended to `log`.
-Child spawn(const std::vector<std::string>& argv, const std::string& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  Child c;
-  c.start = std::chrono::steady_clock::now();
-  const int rc = posix_spawn(&c.pid, argv[0].c_str(), &fa, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
-  return c;
-}
-
-struct Finished {
-  int status = 0;
-  double wall_s = 0, cpu_s = 0, peak_rss_mb = 0;
-};
-
-bool succeeded(const Finished& f) { return WIFEXITED(f.status) && WEXITSTATUS(f.status) == 0; }
-
-std::string how_it_ended(const Finished& f) {
-  std::ostringstream os;
-  if (WIFEXITED(f.status)) os << "exit " << WEXITSTATUS(f.status);
-  else if (WIFSIGNALED(f.status)) os << "signal " << WTERMSIG(f.status);
-  else os << "status " << f.status;
-  return os.str();
 }
 
 // ---------------------------------------------------------------- one run
@@ -254,54 +204,30 @@ bool load_cost(const fs::path& path, StudyRun& r) {
   return true;
 }
 
-/// The runs of one job as a small state machine: library, then shear.
+/// A job whose step is running: library, then shear.
 struct Running {
   Job* job = nullptr;
-  int stage = 0;  // 0: polygen, 1: polyshear
-  Child child;
+  StudyStep::Kind stage = StudyStep::Kind::library;
+  std::size_t ticket = 0;
 };
 
-std::vector<std::string> polygen_argv(const TradeStudySpec& spec, const TradeStudyOptions& opt, const Job& job,
-                                      const fs::path& library) {
-  std::vector<std::string> a = {(fs::path(opt.bin_dir) / "polygen").string(), "generate", "--gradation",
-                                spec.gradation, "-o", library.string(), "--seed", std::to_string(job.run.seed),
-                                "--no-vtk", "-q", "--threads", "1", "--force"};  // replaces an earlier try's report
-  for (const auto& [k, v] : job.options.polygen) {
-    a.push_back("--" + k);
-    a.push_back(v);
-  }
-  return a;
-}
-
-std::vector<std::string> polyshear_argv(const TradeStudySpec& spec, const TradeStudyOptions& opt, const Job& job,
-                                        const fs::path& library, const fs::path& out) {
-  std::ostringstream stress;
-  stress.precision(17);
-  stress << "[" << spec.normal_stress_kpa << "]";
-  std::vector<std::string> a = {(fs::path(opt.bin_dir) / "polyshear").string(), spec.scene, "--library",
-                                library.string(), "-o", out.string(), "--force", "-q",
-                                "--set", "test.normal_stress_kpa=" + stress.str(),
-                                "--set", "packing.seed=" + std::to_string(job.run.seed),
-                                "--set", "output.vtk=false"};
-  for (const auto& [k, v] : job.options.scene) {
-    a.push_back("--set");
-    a.push_back(k + "=" + v);
-  }
-  return a;
-}
-
-/// What a run was made with (both command lines, without the programs'
-/// folder), kept in its directory: a run is reused only for the same options.
-std::string command_text(const TradeStudySpec& spec, const TradeStudyOptions& opt, const Job& job) {
+StudyStep step_of(const Job& job, StudyStep::Kind kind) {
   const fs::path d(job.run.dir);
-  std::ostringstream os;
-  for (const auto& argv : {polygen_argv(spec, opt, job, d / "library.polylib"),
-                           polyshear_argv(spec, opt, job, d / "library.polylib", d / "run")}) {
-    os << fs::path(argv[0]).filename().string();
-    for (std::size_t i = 1; i < argv.size(); ++i) os << " '" << argv[i] << "'";
-    os << "\n";
-  }
-  return os.str();
+  StudyStep s;
+  s.kind = kind;
+  s.seed = job.run.seed;
+  s.options = job.options;
+  s.library = (d / "library.polylib").string();
+  s.run_dir = (d / "run").string();
+  s.log = (d / "log.txt").string();
+  return s;
+}
+
+/// What a run was made with (both steps, as the launcher describes them),
+/// kept in its directory: a run is reused only for the same options.
+std::string command_text(const TradeStudySpec& spec, const StudyLauncher& launcher, const Job& job) {
+  return launcher.describe(spec, step_of(job, StudyStep::Kind::library)) +
+         launcher.describe(spec, step_of(job, StudyStep::Kind::shear));
 }
 
 std::string file_text(const fs::path& path) {
@@ -446,15 +372,12 @@ TradeStudySpec read_trade_study(const std::string& path) {
 
 // ---------------------------------------------------------------- running
 
-TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOptions& opt) {
+TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOptions& opt, StudyLauncher& launcher) {
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.jobs < 1) throw std::invalid_argument("--jobs " + std::to_string(opt.jobs) + ": expected at least 1");
   for (const std::string& name : opt.only)
     if (std::none_of(spec.knobs.begin(), spec.knobs.end(), [&](const StudyKnob& k) { return k.name == name; }))
       throw std::invalid_argument(spec.source + ": --knob " + name + ": no such knob");
-  for (const char* tool : {"polygen", "polyshear"})
-    if (!fs::exists(fs::path(opt.bin_dir) / tool))
-      throw std::runtime_error((fs::path(opt.bin_dir) / tool).string() + ": not found (the study runs it)");
   const fs::path out(opt.out_dir);
   fs::create_directories(out / "runs");
 
@@ -482,7 +405,7 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
   // failure is its result); one without (killed, crashed) runs again.
   for (Job& j : jobs) {
     const fs::path d(j.run.dir);
-    const bool same = !fs::exists(d / "command.txt") || file_text(d / "command.txt") == command_text(spec, opt, j);
+    const bool same = !fs::exists(d / "command.txt") || file_text(d / "command.txt") == command_text(spec, launcher, j);
     if (same && fs::exists(d / "run" / "summary.json")) {
       if (!load_cost(d / "cost.json", j.run)) j.run.wall_s = j.run.cpu_s = j.run.peak_rss_mb = NAN;
       j.run.ok = read_results(d / "run", j.run);
@@ -495,49 +418,38 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
   const auto start = [&](Running& r) {
     Job& j = *r.job;
     const fs::path d(j.run.dir);
-    const fs::path log = d / "log.txt";
-    if (r.stage == 0) {
+    if (r.stage == StudyStep::Kind::library) {
       fs::create_directories(d);
-      fs::remove(log);
+      fs::remove(d / "log.txt");
       fs::remove(d / "library.polylib");
       fs::remove_all(d / "run");
       AtomicFile command(d / "command.txt");
-      command.stream() << command_text(spec, opt, j);
+      command.stream() << command_text(spec, launcher, j);
       command.commit();
-      r.child = spawn(polygen_argv(spec, opt, j, d / "library.polylib"), log.string());
-    } else {
-      r.child = spawn(polyshear_argv(spec, opt, j, d / "library.polylib", d / "run"), log.string());
     }
+    r.ticket = launcher.start(spec, step_of(j, r.stage));
   };
   while (next < todo.size() || !running.empty()) {
     while (running.size() < static_cast<std::size_t>(opt.jobs) && next < todo.size()) {
-      running.push_back({todo[next++], 0, {}});
+      running.push_back({todo[next++], StudyStep::Kind::library, 0});
       start(running.back());
     }
-    // Wait for whichever child ends first.
-    int status = 0;
-    rusage ru{};
-    pid_t pid;
-    do pid = wait4(-1, &status, 0, &ru);
-    while (pid < 0 && errno == EINTR);
-    if (pid < 0) throw std::runtime_error(std::string("waiting for the study's runs: ") + std::strerror(errno));
-    const auto it = std::find_if(running.begin(), running.end(), [&](const Running& r) { return r.child.pid == pid; });
-    if (it == running.end()) continue;
-    Finished fin;
-    fin.status = status;
-    fin.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->child.start).count();
-    fin.cpu_s = ru.ru_utime.tv_sec + 1e-6 * ru.ru_utime.tv_usec + ru.ru_stime.tv_sec + 1e-6 * ru.ru_stime.tv_usec;
-    fin.peak_rss_mb = ru.ru_maxrss / 1024.0;
+    // Whichever step ends first.
+    const StudyStepEnd fin = launcher.wait_any();
+    const auto it =
+        std::find_if(running.begin(), running.end(), [&](const Running& r) { return r.ticket == fin.ticket; });
+    if (it == running.end()) throw std::runtime_error("trade study: the launcher ended a step it was not given");
     StudyRun& run = it->job->run;
     const std::string log = (fs::path(run.dir) / "log.txt").string();
     bool finished = false;
-    const bool summary = it->stage == 1 && fs::exists(fs::path(run.dir) / "run" / "summary.json");
-    if (!succeeded(fin) && !summary) {
-      run.failure = (it->stage == 0 ? "polygen " : "polyshear ") + how_it_ended(fin) + " (" + log + ")";
+    const bool summary =
+        it->stage == StudyStep::Kind::shear && fs::exists(fs::path(run.dir) / "run" / "summary.json");
+    if (!fin.succeeded && !summary) {
+      run.failure = fin.how + " (" + log + ")";
       finished = true;
-    } else if (it->stage == 0) {
+    } else if (it->stage == StudyStep::Kind::library) {
       run.library_wall_s = fin.wall_s;
-      it->stage = 1;
+      it->stage = StudyStep::Kind::shear;
       start(*it);
     } else {
       run.wall_s = fin.wall_s, run.cpu_s = fin.cpu_s, run.peak_rss_mb = fin.peak_rss_mb;

@@ -4,12 +4,15 @@
 // contact law, tessellation, time step, shear rate, sample size, fines), the
 // other knobs held at the reference setting, several seeds per setting.
 //
-// Every run is two child processes, polygen (the setting's library) and
-// polyshear (one normal stress), so that each run's cost is its own: wall
-// time, CPU time and peak resident memory come from the operating system
-// (wait4), accuracy from the run's summary.json and stress series. A run
+// Every run is two steps, the setting's library and its shear test (one
+// normal stress), which a StudyLauncher runs: `polyshear study` runs them as
+// child processes, polygen and polyshear (tools/polyshear_study.cpp), so that
+// each run's cost is its own (wall time, CPU time and peak resident memory
+// from the operating system). This library starts no program itself.
+// Accuracy comes from each run's summary.json and stress series. A run
 // directory that already holds its results is reused, so an interrupted study
 // continues where it stopped.
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -106,16 +109,58 @@ struct TradeStudyResult {
 
 struct TradeStudyOptions {
   std::string out_dir = "out/study";
-  std::string bin_dir;     ///< where polygen and polyshear are (the running polyshear's folder)
   int jobs = 2;            ///< runs side by side, each on time.threads of the scene
   std::vector<std::string> only;  ///< run only these knobs (names); empty: all
   bool progress = true;
 };
 
-/// Runs (or reuses) every run of the study and writes out_dir/tradeoff.md,
-/// tradeoff.csv, runs.csv and one SVG per knob (cost vs difference from the
-/// finest setting). Throws std::invalid_argument for a bad study and
-/// std::runtime_error when a child process cannot be started.
-TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOptions& options);
+/// One step of one run: build its library, or run its shear test on it.
+struct StudyStep {
+  enum class Kind { library, shear };
+  Kind kind = Kind::library;
+  std::uint64_t seed = 0;    ///< the library's seed and the packing's
+  StudyOptions options;      ///< the setting's options merged over the reference's
+  std::string library;       ///< the library file: the library step writes it, the shear step reads it
+  std::string run_dir;       ///< the shear step's run directory (summary.json and the series go there)
+  std::string log;           ///< file the step's messages are appended to
+};
+
+/// How a step ended, as the launcher measured it.
+struct StudyStepEnd {
+  std::size_t ticket = 0;    ///< what start() returned for the step
+  bool succeeded = false;    ///< it ran to the end and reported success
+  std::string how;           ///< what ran and how it ended, for messages ("polygen exit 1", "polyshear signal 9")
+  double wall_s = 0;         ///< wall time from start to end [s]
+  double cpu_s = 0;          ///< user + system CPU time [s]
+  double peak_rss_mb = 0;    ///< peak resident memory [MB]
+};
+
+/// Runs the study's steps; the caller supplies it (polyshear's runs polygen
+/// and polyshear as child processes). run_trade_study calls it from one
+/// thread: at most options.jobs steps are started and not yet returned by
+/// wait_any() at any time.
+class StudyLauncher {
+ public:
+  virtual ~StudyLauncher() = default;
+  /// The step as one line of text ending in a newline that names everything
+  /// its result depends on (for polyshear: the command line without the
+  /// programs' folder). A run directory is reused only when the text saved
+  /// in it equals that of its steps now.
+  virtual std::string describe(const TradeStudySpec& spec, const StudyStep& step) const = 0;
+  /// Starts the step and returns at once with a ticket that names it.
+  /// Throws std::runtime_error when it cannot be started.
+  virtual std::size_t start(const TradeStudySpec& spec, const StudyStep& step) = 0;
+  /// Blocks until one started step ends (whichever ends first) and says how.
+  /// Throws std::runtime_error when none can be waited for.
+  virtual StudyStepEnd wait_any() = 0;
+};
+
+/// Runs (or reuses) every run of the study through `launcher` and writes
+/// out_dir/tradeoff.md, tradeoff.csv, runs.csv and one SVG per knob (cost vs
+/// difference from the finest setting). Throws std::invalid_argument for a
+/// bad study or options, and passes on the launcher's std::runtime_error
+/// when a step cannot be started.
+TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOptions& options,
+                                 StudyLauncher& launcher);
 
 }  // namespace polydem
