@@ -7,7 +7,11 @@
 #    bench/ may use every module but tools;
 #  - CGAL, Embree and VTK headers appear only in their homes
 #    (POLYDEM_HOME_<tag>); public headers include none of them, nor toml++
-#    or nlohmann-json.
+#    or nlohmann-json;
+#  - no library (include/, src/) starts a program: no posix_spawn, fork,
+#    vfork, exec*, system(, popen(, wait4/waitpid, nor <spawn.h> or
+#    <sys/wait.h> (threads and TBB are fine). Programs are started by tools/
+#    only. Lines that are comments (starting with // or *) are not read.
 # Usage: cmake -DPOLYDEM_SOURCE_DIR=<root> -P cmake/check_includes.cmake
 cmake_minimum_required(VERSION 3.22)
 if(NOT POLYDEM_SOURCE_DIR)
@@ -16,6 +20,7 @@ endif()
 include(${CMAKE_CURRENT_LIST_DIR}/PolydemArrows.cmake)
 
 set(violations 0)
+set(process_starts 0)
 set(files_checked 0)
 set(includes_checked 0)
 
@@ -26,8 +31,21 @@ function(check_file rel)
   set(n 0)
   set(count 0)
   set(bad ${violations})
+  set(starts ${process_starts})
+  set(library FALSE)
+  if(rel MATCHES "^(include|src)/")
+    set(library TRUE)
+  endif()
   foreach(line IN LISTS lines)
     math(EXPR n "${n} + 1")
+    if(library AND NOT line MATCHES "^[ \t]*(//|\\*|/\\*)")
+      if(line MATCHES "(^|[^A-Za-z0-9_])(posix_spawnp?|fork|vfork|execl|execlp|execle|execv|execvp|execve|execvpe|fexecve|system|popen|wait4|waitpid)[ \t]*\\("
+         OR line MATCHES "^[ \t]*#[ \t]*include[ \t]*<(spawn\\.h|sys/wait\\.h)>")
+        string(STRIP "${line}" shown)
+        message(SEND_ERROR "${rel}:${n}: starts a program (${shown}): libraries never do; tools/ does")
+        math(EXPR starts "${starts} + 1")
+      endif()
+    endif()
     if(NOT line MATCHES "^[ \t]*#[ \t]*include[ \t]*[<\"]([^>\"]+)[>\"]")
       continue()
     endif()
@@ -62,6 +80,7 @@ function(check_file rel)
     endif()
   endforeach()
   set(violations ${bad} PARENT_SCOPE)
+  set(process_starts ${starts} PARENT_SCOPE)
   math(EXPR c "${includes_checked} + ${count}")
   set(includes_checked ${c} PARENT_SCOPE)
   math(EXPR f "${files_checked} + 1")
@@ -97,7 +116,9 @@ endforeach()
 if(files_checked EQUAL 0)
   message(FATAL_ERROR "check_includes: no source files under ${POLYDEM_SOURCE_DIR}")
 endif()
-if(violations GREATER 0)
-  message(FATAL_ERROR "check_includes: ${violations} include(s) break the module arrows (docs/architecture.md)")
+if(violations GREATER 0 OR process_starts GREATER 0)
+  message(FATAL_ERROR "check_includes: ${violations} include(s) break the module arrows, ${process_starts} "
+                      "line(s) of a library start a program (docs/architecture.md)")
 endif()
-message(STATUS "check_includes: ${includes_checked} includes in ${files_checked} files follow the arrows")
+message(STATUS "check_includes: ${includes_checked} includes in ${files_checked} files follow the arrows; "
+               "no library starts a program")

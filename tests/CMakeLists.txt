@@ -32,12 +32,16 @@ endforeach()
 add_test(NAME check_includes
          COMMAND ${CMAKE_COMMAND} -DPOLYDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
 set_tests_properties(check_includes PROPERTIES LABELS house)
-# ... and it can fail: a fixture tree with five known violations.
+# ... and it can fail: a fixture tree with five known include violations and
+# eight lines of a library that start a program (src/scenes/runs_a_program.cpp);
+# the comments, threads and look-alike names after them, and a tool that
+# starts one, are not reported.
 add_test(NAME check_includes_catches_violations
          COMMAND ${CMAKE_COMMAND} -DPOLYDEM_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/house/violations
                  -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
 set_tests_properties(check_includes_catches_violations PROPERTIES LABELS house
-  PASS_REGULAR_EXPRESSION "src/contact/uses_dynamics.cpp:2: .*tools/tool.cpp:2: .*check_includes: 5 include\\(s\\) break")
+  PASS_REGULAR_EXPRESSION "src/contact/uses_dynamics.cpp:2: .*runs_a_program.cpp:5: .*runs_a_program.cpp:6: .*runs_a_program.cpp:10: .*runs_a_program.cpp:11: .*runs_a_program.cpp:12: .*runs_a_program.cpp:13: .*runs_a_program.cpp:14: .*runs_a_program.cpp:15: .*tools/tool.cpp:2: .*check_includes: 5 include\\(s\\) break the module arrows, 8 line\\(s\\)"
+  FAIL_REGULAR_EXPRESSION "runs_a_program.cpp:(1[6-9]|[1-4]|[7-9]):|tools/tool.cpp:[3-9]:")
 
 # The scale-out route of docs/scale-out.md (GNU parallel jobs, then merge).
 add_test(NAME scale_out_gnu_parallel
