@@ -13,7 +13,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "polydem/io/atomic_file.hpp"
 #include "polydem/io/library.hpp"
@@ -409,8 +411,9 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     write_world_vtp(sample.world, spec.box, std::min(sample.walls.top, sample.height + sample.d_max), 0,
                     (fs::path(opt.out_dir) / "prepared.vtp").string());
 
-  // Independent normal stresses run side by side, one engine thread each, when
-  // the scene has threads to spare; each result depends only on its stress.
+  // Independent normal stresses run side by side as TBB tasks, in an arena of
+  // as many threads as run at once, each stress on its share of the scene's
+  // threads; each result depends only on its stress and lands in its own slot.
   const int workers = std::max(1, std::min<int>(spec.threads, static_cast<int>(stresses.size())));
   ShearTestSpec per = spec;
   per.threads = std::max(1, spec.threads / workers);
@@ -419,74 +422,74 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
   std::mutex m;
   std::vector<double> fraction(stresses.size(), 0);
   std::vector<std::exception_ptr> errors(stresses.size());
-  std::vector<std::thread> pool;
-  std::size_t next = 0;
-  auto work = [&] {
-    for (;;) {
-      std::size_t k;
-      {
+  const auto run_stress = [&](std::size_t k) {
+    try {
+      const std::string tag = stress_tag(stresses[k]);
+      const std::string running = (ckpt / (tag + ".ckpt")).string(), done = (ckpt / (tag + ".done")).string();
+      StressRun run;
+      if (opt.resume && fs::exists(done)) run = load_stress_run(done);
+      else if (opt.resume && fs::exists(running)) run = load_stress_run(running);
+      else run = start_normal_stress(per, sample, stresses[k]);
+      const auto progress = [&](const std::string& stage, std::int64_t d, std::int64_t n) {
         std::lock_guard lock(m);
-        if (next >= stresses.size()) return;
-        k = next++;
-      }
+        fraction[k] = stage == "load" ? 0.1 * d / std::max<std::int64_t>(n, 1) : 0.1 + 0.9 * d / double(n);
+        double sum = 0;
+        for (double f : fraction) sum += f;
+        bar.update(static_cast<std::size_t>(1000 * sum), 1000 * stresses.size());
+      };
+      // Pause for a checkpoint every checkpoint_seconds and when asked to
+      // stop; a pause changes nothing in the run's state.
+      auto last = std::chrono::steady_clock::now();
+      const auto pause = [&] {
+        return g_stop.load() || std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() >=
+                                    spec.checkpoint_seconds;
+      };
+      const fs::path vtk = fs::path(opt.out_dir) / "vtk";
+      std::function<void(const StressRun&, std::int64_t)> frame;
+      if (spec.write_vtk) frame = [&](const StressRun& at, std::int64_t n) {
+        fs::create_directories(vtk);
+        const double d = at.result.shear_rate * at.shear_step * sample.dt;
+        write_world_vtp(at.world, spec.box, at.walls.top, d, (vtk / frame_name(tag, "", n)).string());
+        write_force_network(at.world, (vtk / frame_name(tag, "_forces", n)).string());
+      };
       try {
-        const std::string tag = stress_tag(stresses[k]);
-        const std::string running = (ckpt / (tag + ".ckpt")).string(), done = (ckpt / (tag + ".done")).string();
-        StressRun run;
-        if (opt.resume && fs::exists(done)) run = load_stress_run(done);
-        else if (opt.resume && fs::exists(running)) run = load_stress_run(running);
-        else run = start_normal_stress(per, sample, stresses[k]);
-        const auto progress = [&](const std::string& stage, std::int64_t d, std::int64_t n) {
-          std::lock_guard lock(m);
-          fraction[k] = stage == "load" ? 0.1 * d / std::max<std::int64_t>(n, 1) : 0.1 + 0.9 * d / double(n);
-          double sum = 0;
-          for (double f : fraction) sum += f;
-          bar.update(static_cast<std::size_t>(1000 * sum), 1000 * stresses.size());
-        };
-        // Pause for a checkpoint every checkpoint_seconds and when asked to
-        // stop; a pause changes nothing in the run's state.
-        auto last = std::chrono::steady_clock::now();
-        const auto pause = [&] {
-          return g_stop.load() || std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() >=
-                                      spec.checkpoint_seconds;
-        };
-        const fs::path vtk = fs::path(opt.out_dir) / "vtk";
-        std::function<void(const StressRun&, std::int64_t)> frame;
-        if (spec.write_vtk) frame = [&](const StressRun& at, std::int64_t n) {
-          fs::create_directories(vtk);
-          const double d = at.result.shear_rate * at.shear_step * sample.dt;
-          write_world_vtp(at.world, spec.box, at.walls.top, d, (vtk / frame_name(tag, "", n)).string());
-          write_force_network(at.world, (vtk / frame_name(tag, "_forces", n)).string());
-        };
-        try {
-          while (!continue_normal_stress(per, sample, run, progress, pause, frame)) {
-            save_stress_run(run, running);
-            if (g_stop) throw ShearInterrupted("interrupted");
-            last = std::chrono::steady_clock::now();
-          }
-        } catch (const StageBlowUp& e) {
-          // Keep what was measured up to the failure; the other stresses go on.
-          run.result.failure = e.what();
-          run.stage = StressRun::Stage::done;
+        while (!continue_normal_stress(per, sample, run, progress, pause, frame)) {
+          save_stress_run(run, running);
+          if (g_stop) throw ShearInterrupted("interrupted");
+          last = std::chrono::steady_clock::now();
         }
-        save_stress_run(run, done);
-        fs::remove(running);
-        if (spec.write_vtk && spec.vtk_every > 0) {
-          for (const char* kind : {"", "_forces"}) {
-            std::vector<std::pair<double, std::string>> frames;
-            for (std::int64_t n = 0; n * spec.vtk_every <= run.shear_steps; ++n)
-              frames.emplace_back(n * spec.vtk_every * sample.dt, "vtk/" + frame_name(tag, kind, n));
-            write_pvd(frames, (fs::path(opt.out_dir) / (tag + kind + ".pvd")).string());
-          }
-        }
-        r.tests[k] = finish_normal_stress(sample, run, per);
-      } catch (...) {
-        errors[k] = std::current_exception();
+      } catch (const StageBlowUp& e) {
+        // Keep what was measured up to the failure; the other stresses go on.
+        run.result.failure = e.what();
+        run.stage = StressRun::Stage::done;
       }
+      save_stress_run(run, done);
+      fs::remove(running);
+      if (spec.write_vtk && spec.vtk_every > 0) {
+        for (const char* kind : {"", "_forces"}) {
+          std::vector<std::pair<double, std::string>> frames;
+          for (std::int64_t n = 0; n * spec.vtk_every <= run.shear_steps; ++n)
+            frames.emplace_back(n * spec.vtk_every * sample.dt, "vtk/" + frame_name(tag, kind, n));
+          write_pvd(frames, (fs::path(opt.out_dir) / (tag + kind + ".pvd")).string());
+        }
+      }
+      r.tests[k] = finish_normal_stress(sample, run, per);
+    } catch (...) {
+      errors[k] = std::current_exception();
     }
   };
-  for (int t = 0; t < workers; ++t) pool.emplace_back(work);
-  for (auto& t : pool) t.join();
+  tbb::task_arena arena(workers);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, stresses.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          // Isolated: a thread waiting inside one stress's engine never
+          // picks up another stress on top of it.
+          for (std::size_t k = range.begin(); k != range.end(); ++k)
+            tbb::this_task_arena::isolate([&] { run_stress(k); });
+        },
+        tbb::simple_partitioner());
+  });
   for (auto& e : errors)
     if (e) {
       try {

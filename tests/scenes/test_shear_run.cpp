@@ -1,0 +1,64 @@
+// The run around the stages (scenes/shear_run.hpp): stresses run side by side
+// without changing what each measures, and a run directory is left only by a
+// run that got going.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "polydem/io/library.hpp"
+#include "polydem/scenes/shear_run.hpp"
+#include "shear_fixtures.hpp"
+
+using namespace polydem;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string& sphere_library() {
+  static const std::string path = [] {
+    const std::string p = test::temp_path("run_lib_sphere") + ".polylib";
+    write_library_file(test::tiny_library(Representation::sphere), p);
+    return p;
+  }();
+  return path;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+TEST(ShearRun, StressesComeBackInTheirOrderAndAlikeAtAnyThreadCount) {
+  // The scene's order (not sorted), once one stress at a time on one thread
+  // and once both side by side (two TBB tasks of two engine threads each).
+  ShearTestSpec spec = test::tiny_spec(sphere_library(), {100, 50});
+  spec.write_vtk = false;
+  spec.vtk_every = 0;
+  std::vector<ShearRunResult> runs;
+  for (int threads : {1, 4}) {
+    spec.threads = threads;
+    ShearRunOptions opt;
+    opt.out_dir = test::temp_path("run_threads_" + std::to_string(threads));
+    opt.progress = false;
+    fs::remove_all(opt.out_dir);
+    runs.push_back(run_shear_test(spec, opt));
+    fs::remove_all(opt.out_dir);
+  }
+  for (const ShearRunResult& r : runs) {
+    ASSERT_EQ(r.tests.size(), 2u);
+    EXPECT_EQ(r.tests[0].normal_stress_kpa, 100);
+    EXPECT_EQ(r.tests[1].normal_stress_kpa, 50);
+  }
+  for (std::size_t k = 0; k < 2; ++k) {
+    const StressResult &a = runs[0].tests[k], &b = runs[1].tests[k];
+    EXPECT_TRUE(a.failure.empty() && b.failure.empty()) << a.failure << b.failure;
+    EXPECT_TRUE(same_bits(a.peak_shear_stress_kpa, b.peak_shear_stress_kpa)) << k;
+    EXPECT_TRUE(same_bits(a.residual_shear_stress_kpa, b.residual_shear_stress_kpa)) << k;
+    EXPECT_TRUE(same_bits(a.max_dilation_m, b.max_dilation_m)) << k;
+    EXPECT_EQ(a.steps, b.steps) << k;
+    ASSERT_EQ(a.series.size(), b.series.size()) << k;
+    ASSERT_FALSE(a.series.empty());
+    EXPECT_TRUE(same_bits(a.series.back().vertical_displacement, b.series.back().vertical_displacement)) << k;
+  }
+}
