@@ -22,6 +22,7 @@
 #include "polydem/io/progress.hpp"
 #include "polydem/io/svg_plot.hpp"
 #include "polydem/io/vtk_scene.hpp"
+#include "polydem/scenes/run_directory.hpp"
 #include "polydem/scenes/shear_checkpoint.hpp"
 
 namespace polydem {
@@ -307,41 +308,15 @@ void write_summary(const ShearTestSpec* spec, ShearRunResult& r, const std::stri
   files.add(r.summary_path) << summary_json(spec, r).dump(2) << "\n";
 }
 
-void prepare_out_dir(const std::string& dir, bool force, bool resume = false) {
-  if (resume) {
-    if (!fs::is_directory(fs::path(dir) / "checkpoints"))
-      throw std::invalid_argument(dir + ": no checkpoints to resume from (" + dir + "/checkpoints)");
-    return;
-  }
-  if (fs::exists(fs::path(dir) / "summary.json") && !force)
-    throw std::invalid_argument(dir + ": holds the results of an earlier run (summary.json); choose another "
-                                "directory or pass --force to replace them");
-  if (fs::exists(fs::path(dir) / "checkpoints") && !force)
-    throw std::invalid_argument(dir + ": holds the checkpoints of an unfinished run; continue it with --resume "
-                                "or pass --force to start again");
-  if (force) fs::remove_all(fs::path(dir) / "checkpoints");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw std::runtime_error(dir + ": cannot create the run directory: " + ec.message());
-}
-
 }  // namespace
 
 std::string resume_scene(const std::string& run_dir, std::string* library, std::vector<double>* stresses,
                          std::vector<std::string>* overrides) {
-  const fs::path p = fs::path(run_dir) / "checkpoints" / "run.json";
-  std::ifstream in(p);
-  if (!in) throw std::invalid_argument(run_dir + ": no checkpoints to resume from (" + p.string() + ")");
-  try {
-    nlohmann::json j;
-    in >> j;
-    if (library) *library = j.at("library").get<std::string>();
-    if (stresses) *stresses = j.at("stresses").get<std::vector<double>>();
-    if (overrides) *overrides = j.value("overrides", std::vector<std::string>{});
-    return j.at("scene").get<std::string>();
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(p.string() + ": unreadable (" + e.what() + ")");
-  }
+  const RunIdentity id = read_run_identity(run_dir);
+  if (library) *library = id.library;
+  if (stresses) *stresses = id.stresses;
+  if (overrides) *overrides = id.overrides;
+  return id.scene;
 }
 
 ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& opt) {
@@ -356,36 +331,14 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
       }
     stresses = opt.stresses;
   }
-  prepare_out_dir(opt.out_dir, opt.force, opt.resume);
-  const fs::path ckpt = fs::path(opt.out_dir) / "checkpoints";
-  fs::create_directories(ckpt);
+  // A run that fails before its first checkpoint leaves the directory as it
+  // found it (and none when it made it).
+  RunDirectory dir(opt.out_dir, opt.force, opt.resume);
+  const fs::path ckpt = dir.checkpoints();
   g_stop = false;
-
   // What the checkpoints belong to: a resume must be the same study.
-  const std::string identity_path = (ckpt / "run.json").string();
-  nlohmann::json identity = {{"scene", fs::absolute(spec.source).lexically_normal().string()},
-                             {"library", fs::absolute(spec.library_path).lexically_normal().string()},
-                             {"stresses", stresses},
-                             {"threads", spec.threads},
-                             {"overrides", spec.overrides}};
-  if (opt.resume) {
-    std::ifstream in(identity_path);
-    nlohmann::json saved;
-    try {
-      in >> saved;
-    } catch (const std::exception& e) {
-      throw std::invalid_argument(identity_path + ": unreadable (" + e.what() + ")");
-    }
-    if (!saved.contains("overrides")) saved["overrides"] = nlohmann::json::array();
-    for (const char* key : {"scene", "library", "stresses", "threads", "overrides"})
-      if (saved.value(key, nlohmann::json()) != identity[key])
-        throw std::invalid_argument(identity_path + ": the checkpoints belong to a run with " + key + " " +
-                                    saved.value(key, nlohmann::json()).dump() + ", not " + identity[key].dump());
-  } else {
-    AtomicFile f(identity_path);
-    f.stream() << identity.dump(2) << "\n";
-    f.commit();
-  }
+  dir.bind({fs::absolute(spec.source).lexically_normal().string(),
+            fs::absolute(spec.library_path).lexically_normal().string(), stresses, spec.threads, spec.overrides});
 
   PreparedSample sample;
   const std::string prepared_path = (ckpt / "prepared.ckpt").string();
@@ -400,6 +353,7 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     prep_bar.finish("prepared");
     save_prepared_sample(sample, prepared_path);
   }
+  dir.keep();
   ShearRunResult r;
   if (spec.box.width / sample.d_max < 10) {
     std::ostringstream os;
@@ -535,7 +489,7 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_summary(&spec, r, opt.out_dir, files);
   files.commit();
-  fs::remove_all(ckpt);  // the study is complete: its summary replaces them
+  dir.complete();  // the study is complete: its summary replaces the checkpoints
   return r;
 }
 
@@ -562,7 +516,7 @@ ShearRunResult merge_shear_runs(const std::vector<std::string>& dirs, const std:
   }
   std::sort(r.tests.begin(), r.tests.end(),
             [](const StressResult& a, const StressResult& b) { return a.normal_stress_kpa < b.normal_stress_kpa; });
-  prepare_out_dir(out_dir, force);
+  RunDirectory dir(out_dir, force, false);
   fit(r);
   ResultFiles files;
   write_plots(r, out_dir, files);
@@ -573,6 +527,7 @@ ShearRunResult merge_shear_runs(const std::vector<std::string>& dirs, const std:
   r.summary_path = (fs::path(out_dir) / "summary.json").string();
   files.add(r.summary_path) << j.dump(2) << "\n";
   files.commit();
+  dir.keep();
   return r;
 }
 
@@ -580,13 +535,16 @@ ShearComparison compare_representations(const ShearTestSpec& spec,
                                         const std::vector<std::pair<Representation, std::string>>& libraries,
                                         const ShearRunOptions& options) {
   if (libraries.size() < 2) throw std::invalid_argument("compare: needs at least two representations");
-  prepare_out_dir(options.out_dir, options.force);
-  ShearComparison c;
+  RunDirectory dir(options.out_dir, options.force, false);
+  // Every library is checked before any run, so that a wrong one costs no run.
   for (const auto& [rep, path] : libraries) {
     const ParticleLibrary probe = read_library_file(path);
     if (probe.representation != rep)
       throw std::invalid_argument(path + ": a " + to_string(probe.representation) + " library, given as " +
                                   to_string(rep));
+  }
+  ShearComparison c;
+  for (const auto& [rep, path] : libraries) {
     ShearTestSpec s = spec;
     s.library_path = path;
     ShearRunOptions o = options;
@@ -646,6 +604,7 @@ ShearComparison compare_representations(const ShearTestSpec& spec,
     f.commit();
   }
   write_plot_svg(plot, c.plot_path);
+  dir.keep();
   return c;
 }
 

@@ -62,3 +62,43 @@ TEST(ShearRun, StressesComeBackInTheirOrderAndAlikeAtAnyThreadCount) {
     EXPECT_TRUE(same_bits(a.series.back().vertical_displacement, b.series.back().vertical_displacement)) << k;
   }
 }
+
+TEST(ShearRun, AFailureBeforeTheFirstStepLeavesNoRunDirectory) {
+  const std::string root = test::temp_path("run_early_failure");
+  fs::remove_all(root);
+  ShearTestSpec good = test::tiny_spec(sphere_library(), {50});
+  good.write_vtk = false;
+  good.vtk_every = 0;
+  ShearRunOptions opt;
+  opt.progress = false;
+
+  // A library that does not open, into a directory (and parent) the run makes.
+  ShearTestSpec missing = good;
+  missing.library_path = root + "/no-such.polylib";
+  opt.out_dir = root + "/new/run";
+  EXPECT_THROW(run_shear_test(missing, opt), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(root)) << "the run's directory and the parent it made are removed";
+
+  // A box too small to place the sample in, into a directory that was there:
+  // it stays, as empty as it was.
+  ShearTestSpec cramped = good;
+  cramped.box.length = cramped.box.width = 0.01;
+  opt.out_dir = root + "/existing";
+  fs::create_directories(opt.out_dir);
+  EXPECT_THROW(run_shear_test(cramped, opt), std::invalid_argument);
+  ASSERT_TRUE(fs::is_directory(opt.out_dir));
+  EXPECT_TRUE(fs::is_empty(opt.out_dir)) << "checkpoints/run.json left behind";
+
+  // The next try needs no --force and is not told of an unfinished run.
+  const ShearRunResult r = run_shear_test(good, opt);
+  ASSERT_EQ(r.tests.size(), 1u);
+  EXPECT_TRUE(fs::exists(fs::path(opt.out_dir) / "summary.json"));
+  EXPECT_FALSE(fs::exists(fs::path(opt.out_dir) / "checkpoints"));
+
+  // A refused resume changes nothing either.
+  ShearRunOptions resume = opt;
+  resume.resume = true;
+  EXPECT_THROW(run_shear_test(good, resume), std::invalid_argument);
+  EXPECT_TRUE(fs::exists(fs::path(opt.out_dir) / "summary.json"));
+  fs::remove_all(root);
+}
