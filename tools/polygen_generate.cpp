@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -284,10 +283,11 @@ int run(const Options& o) {
   for (const std::string& path : outputs)
     if (std::filesystem::exists(path, ec) && !o.force)
       throw cli::InputError(path + ": exists; expected a new file name (--force replaces it)");
-  AtomicFile library_file(o.output);
-  std::unique_ptr<AtomicFile> vtk_file;
-  if (!o.no_vtk) vtk_file = std::make_unique<AtomicFile>(vtk_path);
-  AtomicFile csv_file(report_base + ".csv"), svg_file(report_base + ".svg");
+  AtomicFileSet files;
+  AtomicFile& library_file = files.add(o.output);
+  AtomicFile& csv_file = files.add(report_base + ".csv");
+  AtomicFile& svg_file = files.add(report_base + ".svg");
+  AtomicFile* vtk_file = o.no_vtk ? nullptr : &files.add(vtk_path);
 
   std::optional<tbb::global_control> threads;
   if (o.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(o.threads));
@@ -297,10 +297,11 @@ int run(const Options& o) {
   bar.finish(std::to_string(g.report.particles_built) + " particles built, " +
              std::to_string(g.library.particles.size()) + " in the library");
 
-  // Every file is written and synced (close) before any replaces its target:
-  // a full disk or a file size limit leaves all earlier outputs as they were.
+  // Every file is written and synced before any replaces its target (the
+  // set's commit): a full disk or a file size limit leaves all earlier
+  // outputs as they were.
   write_library(g.library, library_file.stream(), library_encoding_for(o.output));
-  library_file.close();
+  library_file.close();  // a failed write is reported before the next file is written
   write_report_csv(g.report, csv_file.stream());
   csv_file.close();
   write_report_svg(g.report, svg_file.stream());
@@ -314,10 +315,7 @@ int run(const Options& o) {
     }
     vtk_file->close();
   }
-  library_file.commit();
-  csv_file.commit();
-  svg_file.commit();
-  if (vtk_file) vtk_file->commit();
+  files.commit();
 
   std::printf("%s\n%s\n%s\n", s.gradation.summary.c_str(), ("amount: " + s.amount.summary).c_str(),
               ("library: " + g.library.summary).c_str());

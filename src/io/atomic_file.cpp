@@ -144,4 +144,15 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
+AtomicFile& AtomicFileSet::add(std::filesystem::path target) {
+  files_.push_back(std::make_unique<AtomicFile>(std::move(target)));
+  return *files_.back();
+}
+
+void AtomicFileSet::commit() {
+  for (auto& f : files_) f->close();
+  for (auto& f : files_) f->commit();
+  files_.clear();
+}
+
 }  // namespace polydem

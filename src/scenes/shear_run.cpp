@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -108,26 +107,8 @@ void write_force_network(const World& w, const std::string& path) {
   write_force_network_vtp(lines, path);
 }
 
-/// The result files of a run, written in full before any replaces an earlier
-/// one: a write that fails (a full disk) leaves the earlier results whole.
-class ResultFiles {
- public:
-  std::ostream& add(const std::string& path) {
-    files_.push_back(std::make_unique<AtomicFile>(path));
-    return files_.back()->stream();
-  }
-  void commit() {
-    for (auto& f : files_) f->close();
-    for (auto& f : files_) f->commit();
-    files_.clear();
-  }
-
- private:
-  std::vector<std::unique_ptr<AtomicFile>> files_;
-};
-
-void write_csv(const StressResult& r, const std::string& path, ResultFiles& files) {
-  auto& o = files.add(path);
+void write_csv(const StressResult& r, const std::string& path, AtomicFileSet& files) {
+  auto& o = files.add(path).stream();
   o.precision(10);
   o << "time_s,shear_displacement_m,shear_stress_kpa,plate_stress_kpa,plane_normal_stress_kpa,"
        "wall_vertical_force_n,vertical_displacement_m,box_shear_stress_now_kpa,plane_shear_stress_now_kpa,"
@@ -212,7 +193,7 @@ void fit(ShearRunResult& r) {
   r.mohr_coulomb_force_balance = fit_mohr_coulomb(sp, t);
 }
 
-void write_plots(const ShearRunResult& r, const std::string& dir, ResultFiles& files) {
+void write_plots(const ShearRunResult& r, const std::string& dir, AtomicFileSet& files) {
   Plot curves{"Shear stress vs shear displacement", "shear displacement [mm]", "shear stress [kPa]", {}};
   Plot dil{"Vertical vs shear displacement (+: dilation)", "shear displacement [mm]", "vertical displacement [mm]",
            {}};
@@ -229,8 +210,8 @@ void write_plots(const ShearRunResult& r, const std::string& dir, ResultFiles& f
   }
   dil.y_from_zero = true;
   if (!curves.series.empty() && !curves.series.front().x.empty()) {
-    files.add((fs::path(dir) / "shear_curves.svg").string()) << plot_svg(curves);
-    files.add((fs::path(dir) / "dilation.svg").string()) << plot_svg(dil);
+    files.add(fs::path(dir) / "shear_curves.svg").stream() << plot_svg(curves);
+    files.add(fs::path(dir) / "dilation.svg").stream() << plot_svg(dil);
   }
   if (!r.has_fit) return;
   Plot mc{"Mohr-Coulomb strength (peak)", "normal stress [kPa]", "shear stress [kPa]", {}};
@@ -255,7 +236,7 @@ void write_plots(const ShearRunResult& r, const std::string& dir, ResultFiles& f
     return l;
   };
   mc.series = {pts, line(r.mohr_coulomb, "fit", false), ptb, line(r.mohr_coulomb_force_balance, "fit", true)};
-  files.add((fs::path(dir) / "mohr_coulomb.svg").string()) << plot_svg(mc);
+  files.add(fs::path(dir) / "mohr_coulomb.svg").stream() << plot_svg(mc);
 }
 
 nlohmann::json summary_json(const ShearTestSpec* spec, const ShearRunResult& r) {
@@ -303,9 +284,9 @@ nlohmann::json summary_json(const ShearTestSpec* spec, const ShearRunResult& r) 
   return j;
 }
 
-void write_summary(const ShearTestSpec* spec, ShearRunResult& r, const std::string& dir, ResultFiles& files) {
+void write_summary(const ShearTestSpec* spec, ShearRunResult& r, const std::string& dir, AtomicFileSet& files) {
   r.summary_path = (fs::path(dir) / "summary.json").string();
-  files.add(r.summary_path) << summary_json(spec, r).dump(2) << "\n";
+  files.add(r.summary_path).stream() << summary_json(spec, r).dump(2) << "\n";
 }
 
 }  // namespace
@@ -454,7 +435,7 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     }
   bar.finish("sheared");
 
-  ResultFiles files;
+  AtomicFileSet files;
   for (const StressResult& t : r.tests) {
     if (!t.failure.empty()) {
       std::ostringstream os;
@@ -518,14 +499,14 @@ ShearRunResult merge_shear_runs(const std::vector<std::string>& dirs, const std:
             [](const StressResult& a, const StressResult& b) { return a.normal_stress_kpa < b.normal_stress_kpa; });
   RunDirectory dir(out_dir, force, false);
   fit(r);
-  ResultFiles files;
+  AtomicFileSet files;
   write_plots(r, out_dir, files);
   nlohmann::json j = summary_json(nullptr, r);
   for (const char* k : {"scene", "library", "contact_law", "material", "box", "sample"})
     if (first.contains(k)) j[k] = first[k];
   j["merged_from"] = dirs;
   r.summary_path = (fs::path(out_dir) / "summary.json").string();
-  files.add(r.summary_path) << j.dump(2) << "\n";
+  files.add(r.summary_path).stream() << j.dump(2) << "\n";
   files.commit();
   dir.keep();
   return r;
@@ -593,17 +574,11 @@ ShearComparison compare_representations(const ShearTestSpec& spec,
   }
   c.table_path = (fs::path(options.out_dir) / "compare.json").string();
   c.plot_path = (fs::path(options.out_dir) / "compare.svg").string();
-  {
-    AtomicFile f(c.table_path);
-    f.stream() << j.dump(2) << "\n";
-    f.commit();
-  }
-  {
-    AtomicFile f((fs::path(options.out_dir) / "compare.csv").string());
-    f.stream() << csv.str();
-    f.commit();
-  }
-  write_plot_svg(plot, c.plot_path);
+  AtomicFileSet files;
+  files.add(c.table_path).stream() << j.dump(2) << "\n";
+  files.add(fs::path(options.out_dir) / "compare.csv").stream() << csv.str();
+  files.add(c.plot_path).stream() << plot_svg(plot);
+  files.commit();
   dir.keep();
   return c;
 }

@@ -512,7 +512,9 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
     res.rows.insert(res.rows.end(), rows.begin(), rows.end());
   }
 
-  // tradeoff.csv and runs.csv: every figure; tradeoff.md: the tables.
+  // tradeoff.csv and runs.csv: every figure; tradeoff.md: the tables; all
+  // replaced together.
+  AtomicFileSet files;
   {
     std::ostringstream csv;
     csv << "knob,setting,reference,finest,runs,failed,loaded,particles,wall_s,wall_s_sd,cpu_s,peak_rss_mb,"
@@ -528,9 +530,7 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
           << r.dilation.sd << "," << r.energy.mean << "," << r.d_peak << "," << r.se_peak << "," << r.d_residual
           << "," << r.se_residual << "," << r.d_dilation << "," << r.se_dilation << "\n";
     res.csv_path = (out / "tradeoff.csv").string();
-    AtomicFile file(res.csv_path);
-    file.stream() << csv.str();
-    file.commit();
+    files.add(res.csv_path).stream() << csv.str();
   }
   {
     std::ostringstream csv;
@@ -544,9 +544,7 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
           << r.particle_steps_per_s << "," << r.loading_converged << "," << r.peak_angle_deg << ","
           << r.residual_angle_deg << "," << r.mobilised_peak_deg << "," << r.mobilised_residual_deg << ","
           << r.dilation_angle_deg << "," << r.energy_balance_error << ",\"" << r.failure << "\"\n";
-    AtomicFile file(out / "runs.csv");
-    file.stream() << csv.str();
-    file.commit();
+    files.add(out / "runs.csv").stream() << csv.str();
   }
   std::ostringstream md;
   md << "# " << spec.title << "\n\n"
@@ -582,7 +580,7 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
       plot.series.push_back(pt);
     }
     const std::string svg = (out / ("tradeoff_" + slug(k.name) + ".svg")).string();
-    write_plot_svg(plot, svg);
+    files.add(svg).stream() << plot_svg(plot);
     res.plot_paths.push_back(svg);
   }
   std::size_t failed = 0;
@@ -593,9 +591,8 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
       if (!r.ok) md << "- " << r.knob << " / " << r.label << " / seed " << r.seed << ": " << r.failure << "\n";
   }
   res.table_path = (out / "tradeoff.md").string();
-  AtomicFile file(res.table_path);
-  file.stream() << md.str();
-  file.commit();
+  files.add(res.table_path).stream() << md.str();
+  files.commit();
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

@@ -131,3 +131,45 @@ TEST(AtomicFile, CommitOrNothing) {
   EXPECT_THROW(AtomicFile(dir / "missing" / "c.txt"), std::invalid_argument);
   std::filesystem::remove_all(dir);
 }
+
+TEST(AtomicFileSet, OneFailedWriteReplacesNone) {
+  const auto dir = test::scratch_dir("atomic_set");
+  for (const char* name : {"a.txt", "b.txt"}) {
+    AtomicFile f(dir / name);
+    f.stream() << "old " << name;
+    f.commit();
+  }
+  {
+    AtomicFileSet files;
+    files.add(dir / "a.txt").stream() << "new a";
+    AtomicFile& b = files.add(dir / "b.txt");
+    b.stream() << "new b";
+    b.stream().setstate(std::ios::badbit);  // a write that failed (as on a full disk)
+    files.add(dir / "c.txt").stream() << "new c";
+    try {
+      files.commit();
+      FAIL() << "a failed write was committed";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("b.txt"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(slurp(dir / "a.txt"), "old a.txt") << "replaced before every file was written";
+    EXPECT_EQ(slurp(dir / "b.txt"), "old b.txt");
+  }
+  // Nothing else is left: no c.txt, no temporary file.
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
+  EXPECT_EQ(files, 2);
+  // All written: all replaced, also a file written by another writer to its
+  // temporary path.
+  AtomicFileSet files_ok;
+  files_ok.add(dir / "a.txt").stream() << "new a";
+  {
+    AtomicFile& b = files_ok.add(dir / "b.txt");
+    std::ofstream(b.temp_path()) << "new b";
+  }
+  files_ok.commit();
+  EXPECT_EQ(files_ok.size(), 0u);
+  EXPECT_EQ(slurp(dir / "a.txt"), "new a");
+  EXPECT_EQ(slurp(dir / "b.txt"), "new b");
+  std::filesystem::remove_all(dir);
+}

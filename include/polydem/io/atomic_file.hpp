@@ -7,6 +7,7 @@
 #include <memory>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace polydem {
 
@@ -46,6 +47,32 @@ class AtomicFile {
   std::unique_ptr<detail::FdStreamBuf> buf_;
   std::unique_ptr<std::ostream> out_;
   bool closed_ = false, committed_ = false;
+};
+
+/// The outputs of one program run, replaced together: every file is written
+/// in full and synced before any replaces its target, so a failed write (a
+/// full disk, a file size limit) replaces none of them and leaves no
+/// temporary file. polygen and polyshear write all their results through one.
+class AtomicFileSet {
+ public:
+  AtomicFileSet() = default;
+  AtomicFileSet(const AtomicFileSet&) = delete;
+  AtomicFileSet& operator=(const AtomicFileSet&) = delete;
+  ~AtomicFileSet() = default;  ///< files not committed are removed (AtomicFile)
+
+  /// Stages `target` (its temporary file is created now: a bad directory
+  /// fails here, before any work, with AtomicFile's std::invalid_argument).
+  /// The reference stays valid until the set is destroyed.
+  AtomicFile& add(std::filesystem::path target);
+  /// Closes every file (AtomicFile::close), then renames each onto its
+  /// target, in the order added. Throws std::runtime_error naming the file on
+  /// the first failure; a failed write throws before any target is replaced.
+  /// The set is empty afterwards and can be used again.
+  void commit();
+  std::size_t size() const { return files_.size(); }
+
+ private:
+  std::vector<std::unique_ptr<AtomicFile>> files_;
 };
 
 }  // namespace polydem
