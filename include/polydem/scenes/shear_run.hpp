@@ -57,9 +57,15 @@ struct ShearRunResult {
 /// running stress every spec.checkpoint_seconds and on request_shear_stop());
 /// they are removed when the study completes.
 /// Refuses (std::invalid_argument) a directory that already holds a
-/// summary.json unless options.force, or checkpoints unless force or resume. Throws std::invalid_argument for input
+/// summary.json unless options.force, or checkpoints unless force or resume
+/// (scenes/run_directory.hpp). A run that fails before its first checkpoint
+/// (a library that does not open, a sample that cannot be placed or
+/// prepared) leaves no directory it made and no checkpoints, so the next try
+/// needs neither --force nor --resume. Throws std::invalid_argument for input
 /// that cannot be run (naming the scene file or library), std::runtime_error
-/// for output failures and blow-ups (naming the stage).
+/// for output failures and blow-ups (naming the stage). The normal stresses
+/// run side by side as TBB tasks; the tests come back in the order run, each
+/// the same at any spec.threads.
 ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& options);
 
 /// The scene file (returned), library, stresses and --set overrides of the
