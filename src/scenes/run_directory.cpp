@@ -71,8 +71,11 @@ RunDirectory::RunDirectory(std::string dir, bool force, bool resume) : dir_(std:
   for (; !fs::exists(p) && p != p.parent_path(); p = p.parent_path()) created_.push_back(p);
   std::error_code ec;
   fs::create_directories(dir_, ec);
-  if (ec || !fs::is_directory(dir_))
+  if (ec || !fs::is_directory(dir_)) {
+    std::error_code ignored;
+    for (const fs::path& made : created_) fs::remove(made, ignored);  // the parents it did make
     throw std::runtime_error(dir_.string() + ": cannot create the run directory: " + ec.message());
+  }
 }
 
 RunDirectory::~RunDirectory() {
