@@ -107,8 +107,20 @@ void write_force_network(const World& w, const std::string& path) {
   write_force_network_vtp(lines, path);
 }
 
-void write_csv(const StressResult& r, const std::string& path, AtomicFileSet& files) {
-  auto& o = files.add(path).stream();
+/// The result files of a run, written in full before any replaces an earlier
+/// one (io's AtomicFileSet): a write that fails (a full disk) leaves the
+/// earlier results whole.
+class ResultFiles {
+ public:
+  std::ostream& add(const std::string& path) { return set_.add(path).stream(); }
+  void commit() { set_.commit(); }
+
+ private:
+  AtomicFileSet set_;
+};
+
+void write_csv(const StressResult& r, const std::string& path, ResultFiles& files) {
+  auto& o = files.add(path);
   o.precision(10);
   o << "time_s,shear_displacement_m,shear_stress_kpa,plate_stress_kpa,plane_normal_stress_kpa,"
        "wall_vertical_force_n,vertical_displacement_m,box_shear_stress_now_kpa,plane_shear_stress_now_kpa,"
@@ -193,7 +205,7 @@ void fit(ShearRunResult& r) {
   r.mohr_coulomb_force_balance = fit_mohr_coulomb(sp, t);
 }
 
-void write_plots(const ShearRunResult& r, const std::string& dir, AtomicFileSet& files) {
+void write_plots(const ShearRunResult& r, const std::string& dir, ResultFiles& files) {
   Plot curves{"Shear stress vs shear displacement", "shear displacement [mm]", "shear stress [kPa]", {}};
   Plot dil{"Vertical vs shear displacement (+: dilation)", "shear displacement [mm]", "vertical displacement [mm]",
            {}};
@@ -210,8 +222,8 @@ void write_plots(const ShearRunResult& r, const std::string& dir, AtomicFileSet&
   }
   dil.y_from_zero = true;
   if (!curves.series.empty() && !curves.series.front().x.empty()) {
-    files.add(fs::path(dir) / "shear_curves.svg").stream() << plot_svg(curves);
-    files.add(fs::path(dir) / "dilation.svg").stream() << plot_svg(dil);
+    files.add((fs::path(dir) / "shear_curves.svg").string()) << plot_svg(curves);
+    files.add((fs::path(dir) / "dilation.svg").string()) << plot_svg(dil);
   }
   if (!r.has_fit) return;
   Plot mc{"Mohr-Coulomb strength (peak)", "normal stress [kPa]", "shear stress [kPa]", {}};
@@ -236,7 +248,7 @@ void write_plots(const ShearRunResult& r, const std::string& dir, AtomicFileSet&
     return l;
   };
   mc.series = {pts, line(r.mohr_coulomb, "fit", false), ptb, line(r.mohr_coulomb_force_balance, "fit", true)};
-  files.add(fs::path(dir) / "mohr_coulomb.svg").stream() << plot_svg(mc);
+  files.add((fs::path(dir) / "mohr_coulomb.svg").string()) << plot_svg(mc);
 }
 
 nlohmann::json summary_json(const ShearTestSpec* spec, const ShearRunResult& r) {
@@ -284,10 +296,14 @@ nlohmann::json summary_json(const ShearTestSpec* spec, const ShearRunResult& r) 
   return j;
 }
 
-void write_summary(const ShearTestSpec* spec, ShearRunResult& r, const std::string& dir, AtomicFileSet& files) {
+void write_summary(const ShearTestSpec* spec, ShearRunResult& r, const std::string& dir, ResultFiles& files) {
   r.summary_path = (fs::path(dir) / "summary.json").string();
-  files.add(r.summary_path).stream() << summary_json(spec, r).dump(2) << "\n";
+  files.add(r.summary_path) << summary_json(spec, r).dump(2) << "\n";
 }
+
+/// The policy of a run directory (RunDirectory) for outputs that need no
+/// checkpoints: refused when it holds an earlier run, else made and kept.
+void prepare_out_dir(const std::string& dir, bool force) { RunDirectory(dir, force, false).keep(); }
 
 }  // namespace
 
@@ -358,70 +374,71 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
   std::vector<double> fraction(stresses.size(), 0);
   std::vector<std::exception_ptr> errors(stresses.size());
   const auto run_stress = [&](std::size_t k) {
-    try {
-      const std::string tag = stress_tag(stresses[k]);
-      const std::string running = (ckpt / (tag + ".ckpt")).string(), done = (ckpt / (tag + ".done")).string();
-      StressRun run;
-      if (opt.resume && fs::exists(done)) run = load_stress_run(done);
-      else if (opt.resume && fs::exists(running)) run = load_stress_run(running);
-      else run = start_normal_stress(per, sample, stresses[k]);
-      const auto progress = [&](const std::string& stage, std::int64_t d, std::int64_t n) {
-        std::lock_guard lock(m);
-        fraction[k] = stage == "load" ? 0.1 * d / std::max<std::int64_t>(n, 1) : 0.1 + 0.9 * d / double(n);
-        double sum = 0;
-        for (double f : fraction) sum += f;
-        bar.update(static_cast<std::size_t>(1000 * sum), 1000 * stresses.size());
-      };
-      // Pause for a checkpoint every checkpoint_seconds and when asked to
-      // stop; a pause changes nothing in the run's state.
-      auto last = std::chrono::steady_clock::now();
-      const auto pause = [&] {
-        return g_stop.load() || std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() >=
-                                    spec.checkpoint_seconds;
-      };
-      const fs::path vtk = fs::path(opt.out_dir) / "vtk";
-      std::function<void(const StressRun&, std::int64_t)> frame;
-      if (spec.write_vtk) frame = [&](const StressRun& at, std::int64_t n) {
-        fs::create_directories(vtk);
-        const double d = at.result.shear_rate * at.shear_step * sample.dt;
-        write_world_vtp(at.world, spec.box, at.walls.top, d, (vtk / frame_name(tag, "", n)).string());
-        write_force_network(at.world, (vtk / frame_name(tag, "_forces", n)).string());
-      };
+    // Isolated: a thread waiting inside one stress's engine never picks up
+    // another stress on top of it.
+    tbb::this_task_arena::isolate([&] {
       try {
-        while (!continue_normal_stress(per, sample, run, progress, pause, frame)) {
-          save_stress_run(run, running);
-          if (g_stop) throw ShearInterrupted("interrupted");
-          last = std::chrono::steady_clock::now();
+        const std::string tag = stress_tag(stresses[k]);
+        const std::string running = (ckpt / (tag + ".ckpt")).string(), done = (ckpt / (tag + ".done")).string();
+        StressRun run;
+        if (opt.resume && fs::exists(done)) run = load_stress_run(done);
+        else if (opt.resume && fs::exists(running)) run = load_stress_run(running);
+        else run = start_normal_stress(per, sample, stresses[k]);
+        const auto progress = [&](const std::string& stage, std::int64_t d, std::int64_t n) {
+          std::lock_guard lock(m);
+          fraction[k] = stage == "load" ? 0.1 * d / std::max<std::int64_t>(n, 1) : 0.1 + 0.9 * d / double(n);
+          double sum = 0;
+          for (double f : fraction) sum += f;
+          bar.update(static_cast<std::size_t>(1000 * sum), 1000 * stresses.size());
+        };
+        // Pause for a checkpoint every checkpoint_seconds and when asked to
+        // stop; a pause changes nothing in the run's state.
+        auto last = std::chrono::steady_clock::now();
+        const auto pause = [&] {
+          return g_stop.load() || std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() >=
+                                      spec.checkpoint_seconds;
+        };
+        const fs::path vtk = fs::path(opt.out_dir) / "vtk";
+        std::function<void(const StressRun&, std::int64_t)> frame;
+        if (spec.write_vtk) frame = [&](const StressRun& at, std::int64_t n) {
+          fs::create_directories(vtk);
+          const double d = at.result.shear_rate * at.shear_step * sample.dt;
+          write_world_vtp(at.world, spec.box, at.walls.top, d, (vtk / frame_name(tag, "", n)).string());
+          write_force_network(at.world, (vtk / frame_name(tag, "_forces", n)).string());
+        };
+        try {
+          while (!continue_normal_stress(per, sample, run, progress, pause, frame)) {
+            save_stress_run(run, running);
+            if (g_stop) throw ShearInterrupted("interrupted");
+            last = std::chrono::steady_clock::now();
+          }
+        } catch (const StageBlowUp& e) {
+          // Keep what was measured up to the failure; the other stresses go on.
+          run.result.failure = e.what();
+          run.stage = StressRun::Stage::done;
         }
-      } catch (const StageBlowUp& e) {
-        // Keep what was measured up to the failure; the other stresses go on.
-        run.result.failure = e.what();
-        run.stage = StressRun::Stage::done;
-      }
-      save_stress_run(run, done);
-      fs::remove(running);
-      if (spec.write_vtk && spec.vtk_every > 0) {
-        for (const char* kind : {"", "_forces"}) {
-          std::vector<std::pair<double, std::string>> frames;
-          for (std::int64_t n = 0; n * spec.vtk_every <= run.shear_steps; ++n)
-            frames.emplace_back(n * spec.vtk_every * sample.dt, "vtk/" + frame_name(tag, kind, n));
-          write_pvd(frames, (fs::path(opt.out_dir) / (tag + kind + ".pvd")).string());
+        save_stress_run(run, done);
+        fs::remove(running);
+        if (spec.write_vtk && spec.vtk_every > 0) {
+          for (const char* kind : {"", "_forces"}) {
+            std::vector<std::pair<double, std::string>> frames;
+            for (std::int64_t n = 0; n * spec.vtk_every <= run.shear_steps; ++n)
+              frames.emplace_back(n * spec.vtk_every * sample.dt, "vtk/" + frame_name(tag, kind, n));
+            write_pvd(frames, (fs::path(opt.out_dir) / (tag + kind + ".pvd")).string());
+          }
         }
+        r.tests[k] = finish_normal_stress(sample, run, per);
+      } catch (...) {
+        errors[k] = std::current_exception();
       }
-      r.tests[k] = finish_normal_stress(sample, run, per);
-    } catch (...) {
-      errors[k] = std::current_exception();
-    }
+    });
   };
   tbb::task_arena arena(workers);
   arena.execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, stresses.size(), 1),
         [&](const tbb::blocked_range<std::size_t>& range) {
-          // Isolated: a thread waiting inside one stress's engine never
-          // picks up another stress on top of it.
-          for (std::size_t k = range.begin(); k != range.end(); ++k)
-            tbb::this_task_arena::isolate([&] { run_stress(k); });
+          for (std::size_t k = range.begin(); k != range.end(); ++k) run_stress(k);
         },
         tbb::simple_partitioner());
   });
@@ -435,7 +452,7 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     }
   bar.finish("sheared");
 
-  AtomicFileSet files;
+  ResultFiles files;
   for (const StressResult& t : r.tests) {
     if (!t.failure.empty()) {
       std::ostringstream os;
@@ -497,18 +514,17 @@ ShearRunResult merge_shear_runs(const std::vector<std::string>& dirs, const std:
   }
   std::sort(r.tests.begin(), r.tests.end(),
             [](const StressResult& a, const StressResult& b) { return a.normal_stress_kpa < b.normal_stress_kpa; });
-  RunDirectory dir(out_dir, force, false);
+  prepare_out_dir(out_dir, force);
   fit(r);
-  AtomicFileSet files;
+  ResultFiles files;
   write_plots(r, out_dir, files);
   nlohmann::json j = summary_json(nullptr, r);
   for (const char* k : {"scene", "library", "contact_law", "material", "box", "sample"})
     if (first.contains(k)) j[k] = first[k];
   j["merged_from"] = dirs;
   r.summary_path = (fs::path(out_dir) / "summary.json").string();
-  files.add(r.summary_path).stream() << j.dump(2) << "\n";
+  files.add(r.summary_path) << j.dump(2) << "\n";
   files.commit();
-  dir.keep();
   return r;
 }
 
