@@ -53,13 +53,17 @@ TEST(ShearRun, StressesComeBackInTheirOrderAndAlikeAtAnyThreadCount) {
   for (std::size_t k = 0; k < 2; ++k) {
     const StressResult &a = runs[0].tests[k], &b = runs[1].tests[k];
     EXPECT_TRUE(a.failure.empty() && b.failure.empty()) << a.failure << b.failure;
-    EXPECT_TRUE(same_bits(a.peak_shear_stress_kpa, b.peak_shear_stress_kpa)) << k;
-    EXPECT_TRUE(same_bits(a.residual_shear_stress_kpa, b.residual_shear_stress_kpa)) << k;
     EXPECT_TRUE(same_bits(a.max_dilation_m, b.max_dilation_m)) << k;
     EXPECT_EQ(a.steps, b.steps) << k;
+    // Every record of the curve, bit for bit (the figures follow from it).
     ASSERT_EQ(a.series.size(), b.series.size()) << k;
     ASSERT_FALSE(a.series.empty());
-    EXPECT_TRUE(same_bits(a.series.back().vertical_displacement, b.series.back().vertical_displacement)) << k;
+    for (std::size_t i = 0; i < a.series.size(); ++i) {
+      const ShearRecord &x = a.series[i], &y = b.series[i];
+      ASSERT_TRUE(same_bits(x.shear_stress_kpa, y.shear_stress_kpa) && same_bits(x.plate_stress_kpa, y.plate_stress_kpa) &&
+                  same_bits(x.vertical_displacement, y.vertical_displacement))
+          << "stress " << k << ", record " << i;
+    }
   }
 }
 
