@@ -8,18 +8,20 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "polydem/io/atomic_file.hpp"
 #include "polydem/io/library.hpp"
 #include "polydem/io/progress.hpp"
 #include "polydem/io/svg_plot.hpp"
 #include "polydem/io/vtk_scene.hpp"
+#include "polydem/scenes/run_directory.hpp"
 #include "polydem/scenes/shear_checkpoint.hpp"
 
 namespace polydem {
@@ -106,21 +108,15 @@ void write_force_network(const World& w, const std::string& path) {
 }
 
 /// The result files of a run, written in full before any replaces an earlier
-/// one: a write that fails (a full disk) leaves the earlier results whole.
+/// one (io's AtomicFileSet): a write that fails (a full disk) leaves the
+/// earlier results whole.
 class ResultFiles {
  public:
-  std::ostream& add(const std::string& path) {
-    files_.push_back(std::make_unique<AtomicFile>(path));
-    return files_.back()->stream();
-  }
-  void commit() {
-    for (auto& f : files_) f->close();
-    for (auto& f : files_) f->commit();
-    files_.clear();
-  }
+  std::ostream& add(const std::string& path) { return set_.add(path).stream(); }
+  void commit() { set_.commit(); }
 
  private:
-  std::vector<std::unique_ptr<AtomicFile>> files_;
+  AtomicFileSet set_;
 };
 
 void write_csv(const StressResult& r, const std::string& path, ResultFiles& files) {
@@ -370,23 +366,9 @@ void write_summary(const ShearTestSpec* spec, ShearRunResult& r, const std::stri
   files.add(r.summary_path) << summary_json(spec, r).dump(2) << "\n";
 }
 
-void prepare_out_dir(const std::string& dir, bool force, bool resume = false) {
-  if (resume) {
-    if (!fs::is_directory(fs::path(dir) / "checkpoints"))
-      throw std::invalid_argument(dir + ": no checkpoints to resume from (" + dir + "/checkpoints)");
-    return;
-  }
-  if (fs::exists(fs::path(dir) / "summary.json") && !force)
-    throw std::invalid_argument(dir + ": holds the results of an earlier run (summary.json); choose another "
-                                "directory or pass --force to replace them");
-  if (fs::exists(fs::path(dir) / "checkpoints") && !force)
-    throw std::invalid_argument(dir + ": holds the checkpoints of an unfinished run; continue it with --resume "
-                                "or pass --force to start again");
-  if (force) fs::remove_all(fs::path(dir) / "checkpoints");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw std::runtime_error(dir + ": cannot create the run directory: " + ec.message());
-}
+/// The policy of a run directory (RunDirectory) for outputs that need no
+/// checkpoints: refused when it holds an earlier run, else made and kept.
+void prepare_out_dir(const std::string& dir, bool force) { RunDirectory(dir, force, false).keep(); }
 
 }  // namespace
 
@@ -414,19 +396,11 @@ void fit_strength(ShearRunResult& r) {
 
 std::string resume_scene(const std::string& run_dir, std::string* library, std::vector<double>* stresses,
                          std::vector<std::string>* overrides) {
-  const fs::path p = fs::path(run_dir) / "checkpoints" / "run.json";
-  std::ifstream in(p);
-  if (!in) throw std::invalid_argument(run_dir + ": no checkpoints to resume from (" + p.string() + ")");
-  try {
-    nlohmann::json j;
-    in >> j;
-    if (library) *library = j.at("library").get<std::string>();
-    if (stresses) *stresses = j.at("stresses").get<std::vector<double>>();
-    if (overrides) *overrides = j.value("overrides", std::vector<std::string>{});
-    return j.at("scene").get<std::string>();
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(p.string() + ": unreadable (" + e.what() + ")");
-  }
+  const RunIdentity id = read_run_identity(run_dir);
+  if (library) *library = id.library;
+  if (stresses) *stresses = id.stresses;
+  if (overrides) *overrides = id.overrides;
+  return id.scene;
 }
 
 ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& opt) {
@@ -445,36 +419,14 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     throw std::invalid_argument(spec.source + ": library.path: " + spec.library_path +
                                 ": no such file (scripts/quickstart makes the libraries the bundled samples name; "
                                 "polygen generate makes others)");
-  prepare_out_dir(opt.out_dir, opt.force, opt.resume);
-  const fs::path ckpt = fs::path(opt.out_dir) / "checkpoints";
-  fs::create_directories(ckpt);
+  // A run that fails before its first checkpoint leaves the directory as it
+  // found it (and none when it made it).
+  RunDirectory dir(opt.out_dir, opt.force, opt.resume);
+  const fs::path ckpt = dir.checkpoints();
   g_stop = false;
-
   // What the checkpoints belong to: a resume must be the same study.
-  const std::string identity_path = (ckpt / "run.json").string();
-  nlohmann::json identity = {{"scene", fs::absolute(spec.source).lexically_normal().string()},
-                             {"library", fs::absolute(spec.library_path).lexically_normal().string()},
-                             {"stresses", stresses},
-                             {"threads", spec.threads},
-                             {"overrides", spec.overrides}};
-  if (opt.resume) {
-    std::ifstream in(identity_path);
-    nlohmann::json saved;
-    try {
-      in >> saved;
-    } catch (const std::exception& e) {
-      throw std::invalid_argument(identity_path + ": unreadable (" + e.what() + ")");
-    }
-    if (!saved.contains("overrides")) saved["overrides"] = nlohmann::json::array();
-    for (const char* key : {"scene", "library", "stresses", "threads", "overrides"})
-      if (saved.value(key, nlohmann::json()) != identity[key])
-        throw std::invalid_argument(identity_path + ": the checkpoints belong to a run with " + key + " " +
-                                    saved.value(key, nlohmann::json()).dump() + ", not " + identity[key].dump());
-  } else {
-    AtomicFile f(identity_path);
-    f.stream() << identity.dump(2) << "\n";
-    f.commit();
-  }
+  dir.bind({fs::absolute(spec.source).lexically_normal().string(),
+            fs::absolute(spec.library_path).lexically_normal().string(), stresses, spec.threads, spec.overrides});
 
   PreparedSample sample;
   const std::string prepared_path = (ckpt / "prepared.ckpt").string();
@@ -489,6 +441,7 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     prep_bar.finish("prepared");
     save_prepared_sample(sample, prepared_path);
   }
+  dir.keep();
   ShearRunResult r;
   if (spec.box.width / sample.d_max < 10) {
     std::ostringstream os;
@@ -500,8 +453,9 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     write_world_vtp(sample.world, spec.box, std::min(sample.walls.top, sample.height + sample.d_max), 0,
                     (fs::path(opt.out_dir) / "prepared.vtp").string());
 
-  // Independent normal stresses run side by side, one engine thread each, when
-  // the scene has threads to spare; each result depends only on its stress.
+  // Independent normal stresses run side by side as TBB tasks, in an arena of
+  // as many threads as run at once, each stress on its share of the scene's
+  // threads; each result depends only on its stress and lands in its own slot.
   const int workers = std::max(1, std::min<int>(spec.threads, static_cast<int>(stresses.size())));
   ShearTestSpec per = spec;
   per.threads = std::max(1, spec.threads / workers);
@@ -510,16 +464,10 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
   std::mutex m;
   std::vector<double> fraction(stresses.size(), 0);
   std::vector<std::exception_ptr> errors(stresses.size());
-  std::vector<std::thread> pool;
-  std::size_t next = 0;
-  auto work = [&] {
-    for (;;) {
-      std::size_t k;
-      {
-        std::lock_guard lock(m);
-        if (next >= stresses.size()) return;
-        k = next++;
-      }
+  const auto run_stress = [&](std::size_t k) {
+    // Isolated: a thread waiting inside one stress's engine never picks up
+    // another stress on top of it.
+    tbb::this_task_arena::isolate([&] {
       try {
         const std::string tag = stress_tag(stresses[k]);
         const std::string running = (ckpt / (tag + ".ckpt")).string(), done = (ckpt / (tag + ".done")).string();
@@ -574,10 +522,17 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
       } catch (...) {
         errors[k] = std::current_exception();
       }
-    }
+    });
   };
-  for (int t = 0; t < workers; ++t) pool.emplace_back(work);
-  for (auto& t : pool) t.join();
+  tbb::task_arena arena(workers);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, stresses.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t k = range.begin(); k != range.end(); ++k) run_stress(k);
+        },
+        tbb::simple_partitioner());
+  });
   for (auto& e : errors)
     if (e) {
       try {
@@ -617,7 +572,7 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_summary(&spec, r, opt.out_dir, files);
   files.commit();
-  fs::remove_all(ckpt);  // the study is complete: its summary replaces them
+  dir.complete();  // the study is complete: its summary replaces the checkpoints
   return r;
 }
 
@@ -662,13 +617,16 @@ ShearComparison compare_representations(const ShearTestSpec& spec,
                                         const std::vector<std::pair<Representation, std::string>>& libraries,
                                         const ShearRunOptions& options) {
   if (libraries.size() < 2) throw std::invalid_argument("compare: needs at least two representations");
-  prepare_out_dir(options.out_dir, options.force);
-  ShearComparison c;
+  RunDirectory dir(options.out_dir, options.force, false);
+  // Every library is checked before any run, so that a wrong one costs no run.
   for (const auto& [rep, path] : libraries) {
     const ParticleLibrary probe = read_library_file(path);
     if (probe.representation != rep)
       throw std::invalid_argument(path + ": a " + to_string(probe.representation) + " library, given as " +
                                   to_string(rep));
+  }
+  ShearComparison c;
+  for (const auto& [rep, path] : libraries) {
     ShearTestSpec s = spec;
     s.library_path = path;
     ShearRunOptions o = options;
@@ -717,17 +675,12 @@ ShearComparison compare_representations(const ShearTestSpec& spec,
   }
   c.table_path = (fs::path(options.out_dir) / "compare.json").string();
   c.plot_path = (fs::path(options.out_dir) / "compare.svg").string();
-  {
-    AtomicFile f(c.table_path);
-    f.stream() << j.dump(2) << "\n";
-    f.commit();
-  }
-  {
-    AtomicFile f((fs::path(options.out_dir) / "compare.csv").string());
-    f.stream() << csv.str();
-    f.commit();
-  }
-  write_plot_svg(plot, c.plot_path);
+  AtomicFileSet files;
+  files.add(c.table_path).stream() << j.dump(2) << "\n";
+  files.add(fs::path(options.out_dir) / "compare.csv").stream() << csv.str();
+  files.add(c.plot_path).stream() << plot_svg(plot);
+  files.commit();
+  dir.keep();
   return c;
 }
 
