@@ -7,10 +7,18 @@
 #include <unistd.h>
 #include <vector>
 
+#include "polydem/geometry/convex_shape.hpp"
 #include "polydem/gradation/generator.hpp"
 #include "polydem/scenes/shear_test_spec.hpp"
 
 namespace polydem::test {
+
+/// A cube of edge a [m] centred at the origin.
+inline ConvexShape cube(double a) {
+  std::vector<Vec3> v;
+  for (int i = 0; i < 8; ++i) v.emplace_back(i & 1 ? a / 2 : -a / 2, i & 2 ? a / 2 : -a / 2, i & 4 ? a / 2 : -a / 2);
+  return ConvexShape::from_points(v);
+}
 
 inline ParticleLibrary tiny_library(Representation rep) {
   GenerateSettings s;

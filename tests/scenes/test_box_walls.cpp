@@ -6,18 +6,11 @@
 #include "polydem/dynamics/world.hpp"
 #include "polydem/geometry/convex_shape.hpp"
 #include "polydem/scenes/shear_box.hpp"
+#include "shear_fixtures.hpp"
 
 using namespace polydem;
 
-namespace {
-
-ConvexShape cube(double a) {
-  std::vector<Vec3> v;
-  for (int i = 0; i < 8; ++i) v.emplace_back(i & 1 ? a / 2 : -a / 2, i & 2 ? a / 2 : -a / 2, i & 4 ? a / 2 : -a / 2);
-  return ConvexShape::from_points(v);
-}
-
-}  // namespace
+using polydem::test::cube;
 
 // A block pressed with force N against a wall that moves up, and pulled down
 // harder than friction can hold it, slides: the wall carries the normal

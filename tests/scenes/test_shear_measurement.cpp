@@ -18,6 +18,7 @@
 #include "polydem/geometry/convex_shape.hpp"
 #include "polydem/scenes/shear_run.hpp"
 #include "polydem/scenes/shear_study.hpp"
+#include "shear_fixtures.hpp"
 
 using namespace polydem;
 namespace fs = std::filesystem;
@@ -138,15 +139,7 @@ TEST(ShearMeasurement, WindowedPeakOfANoisyCurveIsTheTruePeakWithinTheWindowsErr
   EXPECT_DOUBLE_EQ(read_curve({}, {}, {}, 1e-3, 0.1).peak_shear_stress_kpa, 0);
 }
 
-namespace {
-
-ConvexShape cube(double a) {
-  std::vector<Vec3> v;
-  for (int i = 0; i < 8; ++i) v.emplace_back(i & 1 ? a / 2 : -a / 2, i & 2 ? a / 2 : -a / 2, i & 4 ? a / 2 : -a / 2);
-  return ConvexShape::from_points(v);
-}
-
-}  // namespace
+using polydem::test::cube;
 
 // Loading a layer of 4 x 4 cubes (edge a, 1 mm apart) standing on the floor,
 // manifold law: each cube meets the plate face on, with four contact records
