@@ -391,8 +391,6 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
 
   Candidate cand[PairSlot::kMaxPoints];
   int nc = 0;
-  Candidate* all = nullptr;  // the normal law's points when they are more than the candidates
-  int na = 0;
   double contact_depth = 0;
   Sharing sharing = Sharing::independent;
   const ShapeKind ka = shape_kind[a], kb = shape_kind[b];
@@ -519,7 +517,7 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
   s.depth = contact_depth;
   if (nc > 0) s.normal = cand[0].n;
   const Kin A{x[a], v[a], omega[a]}, B{x[b], v[b], omega[b]};
-  apply_law(s, cand, nc, sharing, lp, A, B, volume_energy, volume_ks, all, na);
+  apply_law(s, cand, nc, sharing, lp, A, B, volume_energy, volume_ks);
   if (nc == 0) return;
   if (volume_energy >= 0) {
     s.torque_b += s.couple;

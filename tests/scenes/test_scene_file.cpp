@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "polydem/scenes/shear_test_spec.hpp"
 
@@ -131,18 +132,19 @@ TEST(SceneFile, MeasurementKeysAreReadAndCheckedNamingFileKeyValueAndRange) {
   const auto has = [](const std::string& what, const std::string& part) {
     return what.find(part) != std::string::npos;
   };
-  std::string e = error_of(lib + "[test]\npeak_window = -0.001\n");
-  EXPECT_TRUE(has(e, "bad_scene.toml: test.peak_window: value -0.001 out of range: expected (0, inf]")) << e;
-  e = error_of(lib + "[test]\nmax_shear_displacement = 0.004\npeak_window = 0.005\n");
-  EXPECT_TRUE(has(e, "test.peak_window: value 0.005 exceeds test.max_shear_displacement = 0.004")) << e;
-  e = error_of(lib + "[test]\nresidual_fraction = 0\n");
-  EXPECT_TRUE(has(e, "test.residual_fraction: value 0 out of range: expected (0, 1]")) << e;
-  e = error_of(lib + "[test]\nresidual_fraction = 1.5\n");
-  EXPECT_TRUE(has(e, "test.residual_fraction: value 1.5 out of range")) << e;
-  e = error_of(lib + "[loading]\nvelocity_fraction = 0\n");
-  EXPECT_TRUE(has(e, "loading.velocity_fraction: value 0 out of range: expected (0, inf]")) << e;
-  e = error_of(lib + "[loading]\nhorizontal_fraction = \"small\"\n");
-  EXPECT_TRUE(has(e, "loading.horizontal_fraction: expected a number")) << e;
-  e = error_of(lib + "[test]\npeak_windw = 0.001\n");
-  EXPECT_TRUE(has(e, "did you mean 'test.peak_window'?")) << e;
+  // each bad value, and the part of the error it must give
+  const std::pair<const char*, const char*> bad[] = {
+      {"[test]\npeak_window = -0.001\n", "bad_scene.toml: test.peak_window: value -0.001 out of range: expected (0, inf]"},
+      {"[test]\nmax_shear_displacement = 0.004\npeak_window = 0.005\n",
+       "test.peak_window: value 0.005 exceeds test.max_shear_displacement = 0.004"},
+      {"[test]\nresidual_fraction = 0\n", "test.residual_fraction: value 0 out of range: expected (0, 1]"},
+      {"[test]\nresidual_fraction = 1.5\n", "test.residual_fraction: value 1.5 out of range"},
+      {"[loading]\nvelocity_fraction = 0\n", "loading.velocity_fraction: value 0 out of range: expected (0, inf]"},
+      {"[loading]\nhorizontal_fraction = \"small\"\n", "loading.horizontal_fraction: expected a number"},
+      {"[test]\npeak_windw = 0.001\n", "did you mean 'test.peak_window'?"},
+  };
+  for (const auto& [toml, part] : bad) {
+    const std::string e = error_of(lib + toml);
+    EXPECT_TRUE(has(e, part)) << e;
+  }
 }
