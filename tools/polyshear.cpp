@@ -166,8 +166,10 @@ int main(int argc, char** argv) {
       const PreparedSample& s = r.sample_info;
       std::printf("polyshear: %zu %s particles from %s, law %s\n", s.particles,
                   to_string(s.representation).c_str(), spec.library_path.c_str(), to_string(spec.law).c_str());
-      std::printf("  prepared: height %.4f m, void ratio %.3f, dt %.3g s (%s), %.1f s\n", s.height, s.void_ratio,
-                  s.dt, s.dt_limit.c_str(), s.growth_wall_s);
+      std::printf("  prepared: height %.4f m, void ratio %.3f (%.3f filling the nominal box), grown at friction %.2g, "
+                  "dt %.3g s (%s), %.1f s\n",
+                  s.height, s.void_ratio, void_ratio_of_box(spec.box, s.solid_volume), s.growth_friction, s.dt,
+                  s.dt_limit.c_str(), s.growth_wall_s);
       print_result(r);
     }
     if (r.failed() > 0) {

@@ -1,12 +1,13 @@
 #include "polydem/scenes/shear_checkpoint.hpp"
 
 #include "polydem/io/checkpoint.hpp"
+#include "result_fields.hpp"
 
 namespace polydem {
 
 namespace {
 
-constexpr int kVersion = 3;
+constexpr int kVersion = 4;
 
 void put_vec(ByteWriter& w, const Vec3& v) { w.put(v.x()), w.put(v.y()), w.put(v.z()); }
 Vec3 get_vec(ByteReader& r) {
@@ -18,24 +19,16 @@ void put_world(ByteWriter& w, const World& world) { w.put_vector(world.save()); 
 void get_world(ByteReader& r, World& world) { world.restore(r.get_vector<std::byte>()); }
 
 void put_result(ByteWriter& w, const StressResult& r) {
-  for (double v : {r.normal_stress_kpa, r.plane_normal_stress_at_peak_kpa, r.wall_vertical_force_at_peak,
-                   r.max_dilation_m, r.void_ratio_after_loading, r.height_after_loading, r.upper_box_height,
-                   r.shear_rate, r.inertial_number, r.wall_s, r.particle_steps_per_s, r.energy_balance_error})
-    w.put(v);
+  detail::put_fields<StressResult>(w, r, detail::kStressFields);
   w.put(r.nominal), w.put(r.corrected), w.put(r.loading);
-  w.put(r.loading_steps), w.put(r.steps), w.put(r.loading_converged);
   w.put_vector(r.series);
   w.put_string(r.failure);
 }
 
 StressResult get_result(ByteReader& r) {
   StressResult x;
-  for (double* v : {&x.normal_stress_kpa, &x.plane_normal_stress_at_peak_kpa, &x.wall_vertical_force_at_peak,
-                    &x.max_dilation_m, &x.void_ratio_after_loading, &x.height_after_loading, &x.upper_box_height,
-                    &x.shear_rate, &x.inertial_number, &x.wall_s, &x.particle_steps_per_s, &x.energy_balance_error})
-    *v = r.get<double>();
+  detail::get_fields<StressResult>(r, x, detail::kStressFields);
   x.nominal = r.get<CurveFigures>(), x.corrected = r.get<CurveFigures>(), x.loading = r.get<LoadingReport>();
-  x.loading_steps = r.get<std::int64_t>(), x.steps = r.get<std::int64_t>(), x.loading_converged = r.get<bool>();
   x.series = r.get_vector<ShearRecord>();
   x.failure = r.get_string();
   return x;
@@ -50,7 +43,7 @@ void save_prepared_sample(const PreparedSample& s, const std::string& path) {
   w.put(s.representation);
   w.put<std::uint64_t>(s.particles);
   for (double v : {s.solid_volume, s.d50, s.d_max, s.dt, s.height, s.void_ratio, s.placement_scale,
-                   s.placement_solid_fraction, s.growth_unbalanced_ratio, s.growth_wall_s})
+                   s.placement_solid_fraction, s.growth_unbalanced_ratio, s.growth_wall_s, s.growth_friction})
     w.put(v);
   w.put(s.growth_steps);
   w.put_string(s.dt_limit);
@@ -70,7 +63,7 @@ PreparedSample load_prepared_sample(const std::string& path) {
   s.representation = r.get<Representation>();
   s.particles = r.get<std::uint64_t>();
   for (double* v : {&s.solid_volume, &s.d50, &s.d_max, &s.dt, &s.height, &s.void_ratio, &s.placement_scale,
-                    &s.placement_solid_fraction, &s.growth_unbalanced_ratio, &s.growth_wall_s})
+                    &s.placement_solid_fraction, &s.growth_unbalanced_ratio, &s.growth_wall_s, &s.growth_friction})
     *v = r.get<double>();
   s.growth_steps = r.get<std::int64_t>();
   s.dt_limit = r.get_string();

@@ -23,6 +23,7 @@
 #include "polydem/io/vtk_scene.hpp"
 #include "polydem/scenes/run_directory.hpp"
 #include "polydem/scenes/shear_checkpoint.hpp"
+#include "result_fields.hpp"
 
 namespace polydem {
 
@@ -122,20 +123,12 @@ class ResultFiles {
 void write_csv(const StressResult& r, const std::string& path, ResultFiles& files) {
   auto& o = files.add(path);
   o.precision(10);
-  o << "time_s,shear_displacement_m,shear_stress_nominal_kpa,plate_stress_nominal_kpa,shear_stress_corrected_kpa,"
-       "plate_stress_corrected_kpa,shear_force_n,plate_force_n,plane_normal_stress_nominal_kpa,"
-       "wall_vertical_force_n,vertical_displacement_m,box_shear_stress_now_kpa,plane_shear_stress_now_kpa,"
-       "balance_normal_stress_now_kpa,plane_normal_stress_now_kpa,coordination,unbalanced_ratio,kinetic_j,elastic_j,"
-       "friction_dissipated_j,damping_dissipated_j,work_walls_j,energy_balance_j\n";
+  for (const detail::SeriesColumn& c : detail::kSeriesColumns) o << (&c == detail::kSeriesColumns ? "" : ",") << c.name;
+  o << '\n';
   for (const ShearRecord& s : r.series) {
-    const EnergyTerms& e = s.energy;
-    o << s.time << ',' << s.shear_displacement << ',' << s.shear_stress_kpa << ',' << s.plate_stress_kpa << ','
-      << s.shear_stress_corrected_kpa << ',' << s.plate_stress_corrected_kpa << ',' << s.shear_force << ','
-      << s.plate_force << ',' << s.plane_normal_stress_kpa << ',' << s.wall_vertical_force << ','
-      << s.vertical_displacement << ',' << s.box_shear_stress_now_kpa << ',' << s.plane_shear_stress_now_kpa << ','
-      << s.balance_normal_stress_now_kpa << ',' << s.plane_normal_stress_now_kpa << ',' << s.coordination << ','
-      << s.unbalanced_ratio << ',' << e.kinetic() << ',' << e.elastic() << ',' << e.friction_dissipated << ','
-      << e.viscous_dissipated + e.local_damping_dissipated << ',' << e.work_walls << ',' << e.balance << '\n';
+    for (const detail::SeriesColumn& c : detail::kSeriesColumns)
+      o << (&c == detail::kSeriesColumns ? "" : ",") << c.value(s);
+    o << '\n';
   }
 }
 
@@ -143,110 +136,9 @@ constexpr const char* kNominalArea = "nominal L W (shear and normal stress)";
 constexpr const char* kCorrectedArea = "corrected W (L - d) (shear and normal stress)";
 
 nlohmann::json curve_json(const CurveFigures& c, const char* area) {
-  return {{"area", area},
-          {"peak_shear_stress_kpa", c.peak_shear_stress_kpa},
-          {"peak_shear_displacement_m", c.peak_shear_displacement_m},
-          {"normal_stress_at_peak_kpa", c.normal_stress_at_peak_kpa},
-          {"residual_shear_stress_kpa", c.residual_shear_stress_kpa},
-          {"residual_normal_stress_kpa", c.residual_normal_stress_kpa}};
-}
-
-CurveFigures curve_from_json(const nlohmann::json& j) {
-  CurveFigures c;
-  c.peak_shear_stress_kpa = j.at("peak_shear_stress_kpa").get<double>();
-  c.peak_shear_displacement_m = j.at("peak_shear_displacement_m").get<double>();
-  c.normal_stress_at_peak_kpa = j.at("normal_stress_at_peak_kpa").get<double>();
-  c.residual_shear_stress_kpa = j.at("residual_shear_stress_kpa").get<double>();
-  c.residual_normal_stress_kpa = j.at("residual_normal_stress_kpa").get<double>();
-  return c;
-}
-
-nlohmann::json loading_json(const LoadingReport& l) {
-  return {{"converged", l.converged},
-          {"steps", l.steps},
-          {"window_s", l.window_s},
-          {"plate_stress_kpa", l.plate_stress_kpa},
-          {"stress_error", l.stress_error},
-          {"worst_stress_error", l.worst_stress_error},
-          {"plate_speed_over_shear_rate", l.plate_speed_ratio},
-          {"horizontal_over_plate_force", l.horizontal_force_ratio},
-          {"shear_stress_at_start_kpa", l.shear_stress_kpa},
-          {"plate_bodies", l.plate_bodies},
-          {"plate_contact_records", l.plate_contacts},
-          {"plate_stiffness_n_per_m", l.plate_stiffness},
-          {"pre_shear_offset_m", l.pre_shear_offset_m}};
-}
-
-LoadingReport loading_from_json(const nlohmann::json& j) {
-  LoadingReport l;
-  l.converged = j.at("converged").get<bool>();
-  l.steps = j.at("steps").get<std::int64_t>();
-  l.window_s = j.at("window_s").get<double>();
-  l.plate_stress_kpa = j.at("plate_stress_kpa").get<double>();
-  l.stress_error = j.at("stress_error").get<double>();
-  l.worst_stress_error = j.at("worst_stress_error").get<double>();
-  l.plate_speed_ratio = j.at("plate_speed_over_shear_rate").get<double>();
-  l.horizontal_force_ratio = j.at("horizontal_over_plate_force").get<double>();
-  l.shear_stress_kpa = j.at("shear_stress_at_start_kpa").get<double>();
-  l.plate_bodies = j.at("plate_bodies").get<int>();
-  l.plate_contacts = j.at("plate_contact_records").get<int>();
-  l.plate_stiffness = j.at("plate_stiffness_n_per_m").get<double>();
-  l.pre_shear_offset_m = j.at("pre_shear_offset_m").get<double>();
-  return l;
-}
-
-/// A test's JSON: the main (nominal-area) figures at the top level, where
-/// readers of earlier summaries find them (first: the keys are written in
-/// sorted order, and the labelled objects of both conventions sort after them).
-nlohmann::json test_json(const StressResult& r) {
-  return {{"normal_stress_kpa", r.normal_stress_kpa},
-          {"stress_area", kNominalArea},
-          {"peak_shear_stress_kpa", r.nominal.peak_shear_stress_kpa},
-          {"peak_shear_displacement_m", r.nominal.peak_shear_displacement_m},
-          {"residual_shear_stress_kpa", r.nominal.residual_shear_stress_kpa},
-          {"stresses_nominal_area", curve_json(r.nominal, kNominalArea)},
-          {"stresses_corrected_area", curve_json(r.corrected, kCorrectedArea)},
-          {"plane_normal_stress_at_peak_kpa", r.plane_normal_stress_at_peak_kpa},
-          {"wall_vertical_force_at_peak_n", r.wall_vertical_force_at_peak},
-          {"max_dilation_m", r.max_dilation_m},
-          {"void_ratio_after_loading", r.void_ratio_after_loading},
-          {"height_after_loading_m", r.height_after_loading},
-          {"upper_box_height_m", r.upper_box_height},
-          {"shear_rate_m_per_s", r.shear_rate},
-          {"inertial_number", r.inertial_number},
-          {"loading_steps", r.loading_steps},
-          {"loading_converged", r.loading_converged},
-          {"loading", loading_json(r.loading)},
-          {"steps", r.steps},
-          {"wall_s", r.wall_s},
-          {"particle_steps_per_s", r.particle_steps_per_s},
-          {"energy_balance_error", r.energy_balance_error},
-          {"series", stress_tag(r.normal_stress_kpa) + ".csv"},
-          {"failure", r.failure}};
-}
-
-StressResult test_from_json(const nlohmann::json& j) {
-  StressResult r;
-  r.normal_stress_kpa = j.at("normal_stress_kpa").get<double>();
-  r.nominal = curve_from_json(j.at("stresses_nominal_area"));
-  r.corrected = curve_from_json(j.at("stresses_corrected_area"));
-  r.plane_normal_stress_at_peak_kpa = j.at("plane_normal_stress_at_peak_kpa").get<double>();
-  r.wall_vertical_force_at_peak = j.at("wall_vertical_force_at_peak_n").get<double>();
-  r.max_dilation_m = j.at("max_dilation_m").get<double>();
-  r.void_ratio_after_loading = j.at("void_ratio_after_loading").get<double>();
-  r.height_after_loading = j.at("height_after_loading_m").get<double>();
-  r.upper_box_height = j.at("upper_box_height_m").get<double>();
-  r.shear_rate = j.at("shear_rate_m_per_s").get<double>();
-  r.inertial_number = j.at("inertial_number").get<double>();
-  r.loading_steps = j.at("loading_steps").get<std::int64_t>();
-  r.loading_converged = j.at("loading_converged").get<bool>();
-  r.loading = loading_from_json(j.at("loading"));
-  r.steps = j.at("steps").get<std::int64_t>();
-  r.wall_s = j.at("wall_s").get<double>();
-  r.particle_steps_per_s = j.at("particle_steps_per_s").get<double>();
-  r.energy_balance_error = j.at("energy_balance_error").get<double>();
-  r.failure = j.value("failure", "");
-  return r;
+  nlohmann::json j = {{"area", area}};
+  detail::put_fields<CurveFigures>(j, c, detail::kCurveFields);
+  return j;
 }
 
 constexpr const char* kMainFit =
@@ -345,12 +237,15 @@ nlohmann::json summary_json(const ShearTestSpec* spec, const ShearRunResult& r) 
                    {"placement_solid_fraction", s.placement_solid_fraction},
                    {"growth_steps", s.growth_steps},
                    {"growth_unbalanced_ratio", s.growth_unbalanced_ratio},
+                   {"growth_friction", s.growth_friction},
                    {"height_after_growth_m", s.height},
                    {"void_ratio_after_growth", s.void_ratio},
+                   // the sample's solids filling the nominal box L W (h_lower + h_upper)
+                   {"void_ratio_of_the_nominal_box", void_ratio_of_box(spec->box, s.solid_volume)},
                    {"preparation_wall_s", s.growth_wall_s}};
   }
   j["tests"] = nlohmann::json::array();
-  for (const StressResult& t : r.tests) j["tests"].push_back(test_json(t));
+  for (const StressResult& t : r.tests) j["tests"].push_back(detail::stress_result_json(t));
   if (r.has_fit) {
     j["mohr_coulomb"] = fit_json(r.mohr_coulomb, kMainFit);
     j["mohr_coulomb_corrected_area"] = fit_json(r.mohr_coulomb_corrected, kCorrectedFit);
@@ -371,6 +266,40 @@ void write_summary(const ShearTestSpec* spec, ShearRunResult& r, const std::stri
 void prepare_out_dir(const std::string& dir, bool force) { RunDirectory(dir, force, false).keep(); }
 
 }  // namespace
+
+namespace detail {
+
+std::string series_file_name(double normal_stress_kpa) { return stress_tag(normal_stress_kpa) + ".csv"; }
+
+// The main (nominal-area) peak and residual also stand at the top level,
+// where readers of earlier summaries find them; both conventions follow as
+// labelled objects.
+nlohmann::json stress_result_json(const StressResult& r) {
+  nlohmann::json j = {{"stress_area", kNominalArea},
+                      {"peak_shear_stress_kpa", r.nominal.peak_shear_stress_kpa},
+                      {"peak_shear_displacement_m", r.nominal.peak_shear_displacement_m},
+                      {"residual_shear_stress_kpa", r.nominal.residual_shear_stress_kpa},
+                      {"stresses_nominal_area", curve_json(r.nominal, kNominalArea)},
+                      {"stresses_corrected_area", curve_json(r.corrected, kCorrectedArea)},
+                      {"loading", nlohmann::json::object()},
+                      {"series", series_file_name(r.normal_stress_kpa)},
+                      {"failure", r.failure}};
+  put_fields<StressResult>(j, r, kStressFields);
+  put_fields<LoadingReport>(j["loading"], r.loading, kLoadingFields);
+  return j;
+}
+
+StressResult stress_result_from_json(const nlohmann::json& j) {
+  StressResult r;
+  get_fields<StressResult>(j, r, kStressFields);
+  get_fields<CurveFigures>(j.at("stresses_nominal_area"), r.nominal, kCurveFields);
+  get_fields<CurveFigures>(j.at("stresses_corrected_area"), r.corrected, kCurveFields);
+  get_fields<LoadingReport>(j.at("loading"), r.loading, kLoadingFields);
+  r.failure = j.value("failure", "");
+  return r;
+}
+
+}  // namespace detail
 
 void fit_strength(ShearRunResult& r) {
   std::vector<double> s, t, sc, tc, sb;
@@ -563,7 +492,7 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
          << " exceeds 1e-3: the test is not quasi-static (lower test.shear_rate)";
       r.warnings.push_back(os.str());
     }
-    write_csv(t, (fs::path(opt.out_dir) / (stress_tag(t.normal_stress_kpa) + ".csv")).string(), files);
+    write_csv(t, (fs::path(opt.out_dir) / detail::series_file_name(t.normal_stress_kpa)).string(), files);
   }
   fit_strength(r);
   write_plots(r, opt.out_dir, files);
@@ -590,7 +519,7 @@ ShearRunResult merge_shear_runs(const std::vector<std::string>& dirs, const std:
       in >> j;
       if (j.at("format") != kRunFormat || j.at("version") != kRunVersion)
         throw std::invalid_argument("not a polyshear run summary of this version");
-      for (const auto& t : j.at("tests")) r.tests.push_back(test_from_json(t));
+      for (const auto& t : j.at("tests")) r.tests.push_back(detail::stress_result_from_json(t));
     } catch (const std::exception& e) {
       throw std::invalid_argument(p.string() + ": " + e.what());
     }

@@ -187,7 +187,19 @@ PreparedSample prepare_sample(const ShearTestSpec& spec, const ParticleLibrary& 
     w.set_scale(i, placement.scale);
   }
 
-  // Stage 2: growth to full size, then settling, under gravity and a free surface.
+  // Stage 2: growth to full size, under gravity and a free surface, with the
+  // interparticle friction lowered to growth.friction (PFC practice: the
+  // grains slide into a dense packing while they grow); then settling with
+  // the material's friction restored (a frictionless packing is floppy and
+  // does not come to rest: on the quick scene its unbalanced force ratio was
+  // still 1.3 after 4e5 steps).
+  const auto set_friction = [&](double mu) {
+    WorldSettings ws = w.settings();
+    ws.laws.material.friction = mu;
+    w.set_settings(ws);
+  };
+  out.growth_friction = std::min(spec.growth_friction.value_or(spec.material.friction), spec.material.friction);
+  set_friction(out.growth_friction);
   const std::int64_t chunk = 100;
   for (std::int64_t k = 0; k < spec.growth_steps; k += chunk) {
     const double s = placement.scale + (1 - placement.scale) * std::min(1.0, double(k + chunk) / spec.growth_steps);
@@ -196,6 +208,7 @@ PreparedSample prepare_sample(const ShearTestSpec& spec, const ParticleLibrary& 
     advance(w, chunk, "growth");
     if (progress) progress("grow", k + chunk, spec.growth_steps + spec.max_settle_steps);
   }
+  set_friction(spec.material.friction);
   out.dt = choose_dt(w, spec, &out.dt_limit);
   set_dt(w, out.dt);
   std::int64_t settle = 0;
@@ -224,6 +237,10 @@ PreparedSample prepare_sample(const ShearTestSpec& spec, const ParticleLibrary& 
 }
 
 double nominal_area(const ShearBox& box) { return box.length * box.width; }
+
+double void_ratio_of_box(const ShearBox& box, double solid_volume) {
+  return box.length * box.width * box.height() / solid_volume - 1;
+}
 
 double corrected_area(const ShearBox& box, double d) {
   return box.width * std::max(box.length - std::abs(d), 1e-9 * box.length);

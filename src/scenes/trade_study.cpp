@@ -14,6 +14,7 @@
 
 #include "polydem/io/atomic_file.hpp"
 #include "polydem/io/svg_plot.hpp"
+#include "result_fields.hpp"
 #include "toml_file.hpp"
 
 namespace polydem {
@@ -122,20 +123,20 @@ bool read_results(const fs::path& run_dir, StudyRun& r) {
   nlohmann::json j;
   try {
     in >> j;
-    const nlohmann::json& t = j.at("tests").at(0);
-    if (!t.at("failure").get<std::string>().empty()) {
-      r.failure = t.at("failure").get<std::string>();
+    const StressResult t = detail::stress_result_from_json(j.at("tests").at(0));
+    if (!t.failure.empty()) {
+      r.failure = t.failure;
       return false;
     }
-    const double sigma = t.at("normal_stress_kpa").get<double>();
+    const double sigma = t.normal_stress_kpa;
     r.particles = j.at("sample").at("particles").get<std::size_t>();
     r.dt = j.at("sample").at("dt_s").get<double>();
-    r.steps = t.at("steps").get<std::int64_t>();
-    r.particle_steps_per_s = t.at("particle_steps_per_s").get<double>();
-    r.peak_angle_deg = std::atan2(t.at("peak_shear_stress_kpa").get<double>(), sigma) * kDeg;
-    r.residual_angle_deg = std::atan2(t.at("residual_shear_stress_kpa").get<double>(), sigma) * kDeg;
-    r.energy_balance_error = t.at("energy_balance_error").get<double>();
-    const fs::path series = run_dir / t.at("series").get<std::string>();
+    r.steps = t.steps;
+    r.particle_steps_per_s = t.particle_steps_per_s;
+    r.peak_angle_deg = std::atan2(t.nominal.peak_shear_stress_kpa, sigma) * kDeg;
+    r.residual_angle_deg = std::atan2(t.nominal.residual_shear_stress_kpa, sigma) * kDeg;
+    r.energy_balance_error = t.energy_balance_error;
+    const fs::path series = run_dir / detail::series_file_name(t.normal_stress_kpa);
     std::ifstream s(series);
     std::string line;
     std::getline(s, line);
@@ -172,7 +173,7 @@ bool read_results(const fs::path& run_dir, StudyRun& r) {
     }
     r.mobilised_peak_deg = std::isfinite(peak) ? peak : NAN;
     r.mobilised_residual_deg = sig_end > 0 ? std::atan2(tau_end, sig_end) * kDeg : NAN;
-    r.loading_converged = t.at("loading_converged").get<bool>();
+    r.loading_converged = t.loading_converged;
   } catch (const std::exception& e) {
     r.failure = (run_dir / "summary.json").string() + ": unreadable (" + e.what() + ")";
     return false;

@@ -119,8 +119,9 @@ TEST(SceneFile, MeasurementKeysAreReadAndCheckedNamingFileKeyValueAndRange) {
   const std::string path = write_scene("measurement_scene.toml", lib +
                                            "[test]\nmax_shear_displacement = 0.006\npeak_window = 0.001\n"
                                            "residual_fraction = 0.2\n[loading]\nvelocity_fraction = 0.01\n"
-                                           "horizontal_fraction = 0.05\n");
+                                           "horizontal_fraction = 0.05\n[growth]\nfriction = 0.1\n");
   const ShearTestSpec s = read_shear_test_spec(path);
+  EXPECT_EQ(s.growth_friction, 0.1);
   EXPECT_DOUBLE_EQ(s.peak_window, 0.001);
   EXPECT_DOUBLE_EQ(s.residual_fraction, 0.2);
   EXPECT_DOUBLE_EQ(s.loading_velocity_fraction, 0.01);
@@ -129,6 +130,7 @@ TEST(SceneFile, MeasurementKeysAreReadAndCheckedNamingFileKeyValueAndRange) {
   const ShearTestSpec d = read_shear_test_spec(write_scene("default_scene.toml", lib));
   EXPECT_DOUBLE_EQ(d.peak_window, 5e-4);
   EXPECT_DOUBLE_EQ(d.residual_fraction, 0.1);
+  EXPECT_FALSE(d.growth_friction.has_value());  // the material's
   const auto has = [](const std::string& what, const std::string& part) {
     return what.find(part) != std::string::npos;
   };
@@ -142,6 +144,7 @@ TEST(SceneFile, MeasurementKeysAreReadAndCheckedNamingFileKeyValueAndRange) {
       {"[loading]\nvelocity_fraction = 0\n", "loading.velocity_fraction: value 0 out of range: expected (0, inf]"},
       {"[loading]\nhorizontal_fraction = \"small\"\n", "loading.horizontal_fraction: expected a number"},
       {"[test]\npeak_windw = 0.001\n", "did you mean 'test.peak_window'?"},
+      {"[growth]\nfriction = -0.1\n", "growth.friction: value -0.1 out of range: expected [0, inf]"},
   };
   for (const auto& [toml, part] : bad) {
     const std::string e = error_of(lib + toml);

@@ -88,6 +88,24 @@ INSTANTIATE_TEST_SUITE_P(Representations, ShearStudy,
                                            Representation::polyhedron),
                          [](const auto& info) { return to_string(info.param); });
 
+// Radius expansion with the interparticle friction lowered (growth.friction)
+// packs the same spheres lower than with the material's friction, and the
+// prepared sample is handed on with the material's friction restored.
+TEST(Preparation, FrictionlessGrowthPacksDenserAndRestoresTheFriction) {
+  ShearTestSpec spec = tiny_spec(library_file(Representation::sphere), {100});
+  const ParticleLibrary lib = read_library_file(spec.library_path);
+  spec.placement_height_factor = 1.2;  // grown in the box: settled within max_settle_steps
+  spec.growth_steps = 4000;
+  spec.growth_friction = spec.material.friction;
+  const PreparedSample rough = prepare_sample(spec, lib, {});
+  spec.growth_friction = 0;
+  const PreparedSample smooth = prepare_sample(spec, lib, {});
+  EXPECT_EQ(rough.growth_friction, spec.material.friction);
+  EXPECT_EQ(smooth.growth_friction, 0);
+  EXPECT_EQ(smooth.world.settings().laws.material.friction, spec.material.friction);
+  EXPECT_LT(smooth.void_ratio, rough.void_ratio);
+}
+
 TEST(ShearRun, WritesEveryOutputAndRefusesToOverwrite) {
   ShearTestSpec spec = tiny_spec(library_file(Representation::sphere), {50, 100});
   spec.vtk_every = 1000;

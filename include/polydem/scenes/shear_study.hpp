@@ -2,7 +2,9 @@
 // The paper's four stages of the direct shear test on a World:
 //   1. random placement at reduced size in a column above the box,
 //   2. growth to full size by radius expansion under gravity and a free
-//      surface, with local damping, until the unbalanced force ratio is small,
+//      surface, with local damping and the interparticle friction lowered
+//      (growth.friction), then settling with the material's friction restored
+//      until the unbalanced force ratio is small,
 //   3. loading: the plate under servo control brings the sample to the
 //      normal stress (on the nominal area L W) and holds it until the sample
 //      is at rest under it (LoadingReport); a stress whose loading does not
@@ -47,6 +49,7 @@ struct PreparedSample {
   std::int64_t growth_steps = 0;
   double growth_unbalanced_ratio = 0;
   double growth_wall_s = 0;
+  double growth_friction = 0; ///< interparticle friction while the grains grew
 };
 
 /// The two area conventions of the direct shear test. Shear and normal stress
@@ -54,7 +57,10 @@ struct PreparedSample {
 /// main fit, and what the servo holds) or the corrected area W (L - |d|) of
 /// the halves' overlap at shear displacement d [m].
 double nominal_area(const ShearBox& box);                 ///< L W [m^2]
-double corrected_area(const ShearBox& box, double d);     ///< W (L - |d|) [m^2], at least 1e-9 L W
+double corrected_area(const ShearBox& box, double d);
+/// The void ratio of solids of volume solid_volume [m^3] filling the nominal
+/// box L W (lower + gap + upper height): the sample's target, L W H / V_s - 1.
+double void_ratio_of_box(const ShearBox& box, double solid_volume);     ///< W (L - |d|) [m^2], at least 1e-9 L W
 
 /// One row of a normal stress's time series. Box forces are means since the
 /// last row; "_now" figures are the row's step alone. Stresses without

@@ -2,6 +2,7 @@
 // The direct shear test as a user describes it (scene file, docs/scene-format.md).
 // Every field has the unit and default of the scene-format table.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,11 @@ struct ShearTestSpec {
   double settle_kinetic_ratio = 1e-4;
   int max_settle_steps = 40000;
   StageDamping growth_damping{0.7, 0.5};
+  /// Interparticle friction while the grains grow (growth.friction); the
+  /// material's friction is restored for the settling. Unset: the
+  /// material's (no lowering); 0: the densest packing radius expansion
+  /// reaches (PFC practice).
+  std::optional<double> growth_friction;
 
   // Loading and shearing (stages 3-4).
   /// PFC servo gain factor: G = alpha A / (k dt), k the plate contacts'
