@@ -136,6 +136,7 @@ bool read_results(const fs::path& run_dir, StudyRun& r) {
     r.peak_angle_deg = std::atan2(t.nominal.peak_shear_stress_kpa, sigma) * kDeg;
     r.residual_angle_deg = std::atan2(t.nominal.residual_shear_stress_kpa, sigma) * kDeg;
     r.energy_balance_error = t.energy_balance_error;
+    r.inertial_number = t.inertial_number;
     const fs::path series = run_dir / detail::series_file_name(t.normal_stress_kpa);
     std::ifstream s(series);
     std::string line;
@@ -484,7 +485,7 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
     for (const StudySetting& s : k.settings) {
       StudyRow row;
       row.knob = k.name, row.label = s.label, row.reference = s.reference, row.finest = s.label == k.finest;
-      std::vector<double> wall, cpu, rss, ps, peak, res_, dil, en;
+      std::vector<double> wall, cpu, rss, ps, peak, res_, dil, en, inertial;
       for (const StudyRun* r : runs_of(s, k)) {
         ++row.runs;
         if (!r->ok) {
@@ -496,11 +497,11 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
         ps.push_back(r->particle_steps_per_s), peak.push_back(r->mobilised_peak_deg);
         res_.push_back(r->mobilised_residual_deg), dil.push_back(r->dilation_angle_deg);
         row.loaded += r->loading_converged;
-        en.push_back(r->energy_balance_error);
+        en.push_back(r->energy_balance_error), inertial.push_back(r->inertial_number);
       }
       row.wall_s = stat(wall), row.cpu_s = stat(cpu), row.peak_rss_mb = stat(rss);
       row.particle_steps_per_s = stat(ps), row.peak = stat(peak), row.residual = stat(res_);
-      row.dilation = stat(dil), row.energy = stat(en);
+      row.dilation = stat(dil), row.energy = stat(en), row.inertial_number = stat(inertial);
       rows.push_back(row);
     }
     const auto fin = std::find_if(rows.begin(), rows.end(), [](const StudyRow& r) { return r.finest; });
@@ -521,7 +522,7 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
     csv << "knob,setting,reference,finest,runs,failed,loaded,particles,wall_s,wall_s_sd,cpu_s,peak_rss_mb,"
            "particle_steps_per_s,peak_angle_deg,peak_angle_sd,residual_angle_deg,residual_angle_sd,"
            "dilation_angle_deg,dilation_angle_sd,energy_balance_error,d_peak_deg,se_peak_deg,d_residual_deg,"
-           "se_residual_deg,d_dilation_deg,se_dilation_deg\n";
+           "se_residual_deg,d_dilation_deg,se_dilation_deg,inertial_number\n";
     csv.precision(6);
     for (const StudyRow& r : res.rows)
       csv << r.knob << ",\"" << r.label << "\"," << r.reference << "," << r.finest << "," << r.runs << ","
@@ -529,7 +530,8 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
           << "," << r.peak_rss_mb.mean << "," << r.particle_steps_per_s.mean << "," << r.peak.mean << ","
           << r.peak.sd << "," << r.residual.mean << "," << r.residual.sd << "," << r.dilation.mean << ","
           << r.dilation.sd << "," << r.energy.mean << "," << r.d_peak << "," << r.se_peak << "," << r.d_residual
-          << "," << r.se_residual << "," << r.d_dilation << "," << r.se_dilation << "\n";
+          << "," << r.se_residual << "," << r.d_dilation << "," << r.se_dilation << "," << r.inertial_number.mean
+          << "\n";
     res.csv_path = (out / "tradeoff.csv").string();
     files.add(res.csv_path).stream() << csv.str();
   }
@@ -537,14 +539,15 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
     std::ostringstream csv;
     csv << "knob,setting,seed,ok,particles,dt_s,steps,library_wall_s,wall_s,cpu_s,peak_rss_mb,"
            "particle_steps_per_s,loading_converged,peak_angle_deg,residual_angle_deg,mobilised_peak_deg,"
-           "mobilised_residual_deg,dilation_angle_deg,energy_balance_error,failure\n";
+           "mobilised_residual_deg,dilation_angle_deg,energy_balance_error,inertial_number,failure\n";
     csv.precision(6);
     for (const StudyRun& r : res.runs)
       csv << r.knob << ",\"" << r.label << "\"," << r.seed << "," << r.ok << "," << r.particles << "," << r.dt << ","
           << r.steps << "," << r.library_wall_s << "," << r.wall_s << "," << r.cpu_s << "," << r.peak_rss_mb << ","
           << r.particle_steps_per_s << "," << r.loading_converged << "," << r.peak_angle_deg << ","
           << r.residual_angle_deg << "," << r.mobilised_peak_deg << "," << r.mobilised_residual_deg << ","
-          << r.dilation_angle_deg << "," << r.energy_balance_error << ",\"" << r.failure << "\"\n";
+          << r.dilation_angle_deg << "," << r.energy_balance_error << "," << r.inertial_number << ",\"" << r.failure
+          << "\"\n";
     files.add(out / "runs.csv").stream() << csv.str();
   }
   std::ostringstream md;
@@ -557,20 +560,20 @@ TradeStudyResult run_trade_study(const TradeStudySpec& spec, const TradeStudyOpt
      << "sqrt(sd²/n + sd_f²/n_f) in brackets. Peak and residual φ: mobilised friction angles, atan(τ / σ) with σ "
      << "the plate stress of the same row (residual: the last 20 % of the displacement); dilation ψ: the steepest "
      << "rise of the plate over 10 % of the displacement. Loaded: runs whose servo met its tolerance before "
-     << "shearing. Cost: polyshear's wall time, CPU time, peak memory, particle-steps per wall second.\n";
+     << "shearing. I: the shear's inertial number (v / h) d50 sqrt(ρ / σ). Cost: polyshear's wall time, CPU time, peak memory, particle-steps per wall second.\n";
   for (const StudyKnob& k : spec.knobs) {
     if (!opt.only.empty() && std::find(opt.only.begin(), opt.only.end(), k.name) == opt.only.end()) continue;
     md << "\n## " << k.name << "\n\n"
-       << "| setting | particles | loaded | wall [s] | CPU [s] | memory [MB] | particle-steps/s | peak φ | "
+       << "| setting | particles | I | loaded | wall [s] | CPU [s] | memory [MB] | particle-steps/s | peak φ | "
           "residual φ | dilation ψ | energy error | Δ peak | Δ residual | Δ dilation |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     Plot plot{k.name + ": cost vs difference from the finest setting", "CPU time per run [s]",
               "|peak friction angle - finest| [deg]", {}};
     for (const StudyRow& r : res.rows) {
       if (r.knob != k.name) continue;
       md << "| " << r.label << (r.finest ? " *" : "") << (r.reference ? " (reference)" : "");
       if (r.failed) md << " (" << r.failed << " of " << r.runs << " failed)";
-      md << " | " << r.particles << " | " << r.loaded << "/" << r.runs - r.failed << " | " << pm(r.wall_s, 1) << " | " << f(r.cpu_s.mean, 1) << " | "
+      md << " | " << r.particles << " | " << g(r.inertial_number.mean) << " | " << r.loaded << "/" << r.runs - r.failed << " | " << pm(r.wall_s, 1) << " | " << f(r.cpu_s.mean, 1) << " | "
          << f(r.peak_rss_mb.mean, 0) << " | " << g(r.particle_steps_per_s.mean) << " | " << pm(r.peak, 1) << " | "
          << pm(r.residual, 1) << " | " << pm(r.dilation, 1) << " | " << g(r.energy.mean) << " | "
          << (r.finest ? "-" : f(r.d_peak, 1) + " (" + f(r.se_peak, 1) + ")") << " | "

@@ -69,6 +69,7 @@ struct StudyRun {
   double particle_steps_per_s = 0;   ///< over loading and shearing, per wall second
   std::int64_t steps = 0;
   double dt = 0;                     ///< [s]
+  double inertial_number = 0;        ///< of the shear (summary.json: (v / h) d50 sqrt(rho / sigma))
   bool loading_converged = false;    ///< the servo met its tolerance before shearing
   double peak_angle_deg = 0;         ///< atan(tau_peak / sigma_n), sigma_n the target (summary.json)
   double residual_angle_deg = 0;     ///< atan(tau_residual / sigma_n)
@@ -92,7 +93,7 @@ struct StudyRow {
   int runs = 0, failed = 0, loaded = 0;  ///< runs, failed runs, runs whose loading converged
   std::size_t particles = 0;  ///< of the first seed
   /// peak and residual: the mobilised angles (StudyRun::mobilised_*).
-  StudyStat wall_s, cpu_s, peak_rss_mb, particle_steps_per_s, peak, residual, dilation, energy;
+  StudyStat wall_s, cpu_s, peak_rss_mb, particle_steps_per_s, peak, residual, dilation, energy, inertial_number;
   /// Mean difference from the knob's finest setting, and its standard error
   /// sqrt(sd^2 / n + sd_f^2 / n_f): a difference well inside ~2 standard
   /// errors is not distinguishable from seed noise.
