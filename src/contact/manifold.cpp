@@ -90,6 +90,21 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
   if (decided_single()) return single();
   if (ha != HintResult::exact) scan_a();
   if (hb != HintResult::exact) scan_b();
+  // Hysteresis: the last clip's face of a body stays while it is within
+  // face_keep_angle of that body's best aligned face.
+  const auto keep = [&](const ConvexShape& s, const Vec3& n, std::uint16_t used, detail::FaceExtreme& e) {
+    if (used >= s.face_count() || used == e.face) return;
+    const double c = s.face_planes[used].normal.dot(n);
+    if (std::acos(std::clamp(c, -1.0, 1.0)) <= std::acos(std::clamp(e.value, -1.0, 1.0)) + settings.face_keep_angle)
+      e = {used, c};
+  };
+  if (cache && cache->manifold_clipped && settings.face_keep_angle > 0) {
+    const detail::FaceExtreme best_a = ea, best_b = eb;
+    keep(a, na, cache->manifold_used_a, ea);
+    keep(b, nb, cache->manifold_used_b, eb);
+    // a reference face must still reach the threshold
+    if (std::max(ea.value, eb.value) < align) ea = best_a, eb = best_b;
+  }
   const double ca = ea.value, cb = eb.value;
   const std::uint32_t fa = ea.face, fb = eb.face;
   if (std::max(ca, cb) < align) return single();
@@ -225,7 +240,11 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
   };
   const double sign_b = m.reference_on_a ? 1.0 : -1.0;  // I is B when the reference is on A
   m.clipped = true;
-  if (cache) cache->manifold_clipped = 1;
+  if (cache) {
+    cache->manifold_clipped = 1;
+    cache->manifold_used_a = static_cast<std::uint16_t>(std::min<std::uint32_t>(fa, ContactCache::kNoFace));
+    cache->manifold_used_b = static_cast<std::uint16_t>(std::min<std::uint32_t>(fb, ContactCache::kNoFace));
+  }
   m.reference_normal = sign_b * (pr.rotation * rp.normal);
   ws.manifold_points.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {

@@ -359,6 +359,63 @@ TEST(ManifoldCache, ClippedContactKeepsItsFacesToTheLooserThreshold) {
   EXPECT_TRUE(at(1.0, &cache).clipped);
 }
 
+// A body whose underside is two faces 2 degrees apart (a shallow ridge along
+// y) pressed on a cube's top face, the normal tilted about y by phi: the
+// better aligned underside face changes sign with phi. With the clip's faces
+// kept (face_keep_angle 1 degree), the face in use stays until the other is
+// better by more than 1 degree (|phi| > 0.5 degrees here); without a cache,
+// or with no keep angle, the best face is taken at every phi.
+TEST(ManifoldCache, ClippedContactKeepsItsFacesWithinTheKeepAngle) {
+  const ConvexShape cube = testing::box_shape(Vec3(0.01, 0.01, 0.01));
+  const double lift = 0.01 * std::tan(M_PI / 180);  // the underside's corners over its ridge
+  std::vector<Vec3> pts;
+  for (double y : {-0.01, 0.01}) {
+    pts.emplace_back(-0.01, y, 0.01), pts.emplace_back(0.01, y, 0.01);
+    pts.emplace_back(-0.01, y, -0.01 + lift), pts.emplace_back(0.01, y, -0.01 + lift), pts.emplace_back(0, y, -0.01);
+  }
+  const ConvexShape ridge = ConvexShape::from_points(pts);
+  // the underside faces: normals (-sin 1, 0, -cos 1) (x < 0) and (sin 1, 0, -cos 1)
+  std::uint32_t left = 0, right = 0;
+  for (std::uint32_t f = 0; f < ridge.face_count(); ++f) {
+    const Vec3& n = ridge.face_planes[f].normal;
+    if (n.z() < -0.99 && n.x() < 0) left = f;
+    if (n.z() < -0.99 && n.x() > 0) right = f;
+  }
+  ASSERT_NE(left, right);
+  ContactWorkspace ws;
+  ManifoldSettings settings;
+  settings.face_alignment = std::cos(1.1 * M_PI / 180);
+  settings.face_alignment_keep = std::cos(2.2 * M_PI / 180);
+  settings.face_keep_angle = M_PI / 180;
+  auto at = [&](double phi_deg, ContactCache* cache, const ManifoldSettings& st) {
+    const Pose pa{Mat3::Identity(), Vec3::Zero()};
+    const Pose pb{Mat3::Identity(), Vec3(0, 0, 0.0195)};  // every underside corner below the cube's top
+    ConvexContact c;
+    c.status = ContactStatus::penetrating;
+    c.normal = Eigen::AngleAxisd(phi_deg * M_PI / 180, Vec3::UnitY()) * Vec3::UnitZ();
+    c.distance = -5e-4;
+    c.point_a = c.point_b = Vec3(0, 0, 0.01);
+    const ContactManifold m = cache ? contact_manifold(cube, pa, ridge, pb, c, *cache, ws, st)
+                                    : contact_manifold(cube, pa, ridge, pb, c, ws, st);
+    EXPECT_TRUE(m.clipped && m.reference_on_a) << phi_deg;
+    EXPECT_EQ(m.count, 4) << phi_deg;  // the incident face's four corners, all below
+    return m.incident_face;
+  };
+  // -n in B's frame is (-sin phi, 0, -cos phi): the left face is best for phi > 0
+  ContactCache cache;
+  EXPECT_EQ(at(0.2, &cache, settings), left);
+  EXPECT_EQ(at(-0.2, &cache, settings), left);     // kept: the right face is better by 0.4 degrees
+  EXPECT_EQ(at(-0.2, nullptr, settings), right);   // no history: the best
+  EXPECT_EQ(at(-0.45, &cache, settings), left);    // better by 0.9 degrees: still kept
+  EXPECT_EQ(at(-0.6, &cache, settings), right);    // by 1.2 degrees: switched
+  EXPECT_EQ(at(0.2, &cache, settings), right);     // and kept the other way
+  ManifoldSettings none = settings;
+  none.face_keep_angle = 0;
+  ContactCache fresh;
+  EXPECT_EQ(at(0.2, &fresh, none), left);
+  EXPECT_EQ(at(-0.2, &fresh, none), right);
+}
+
 }  // namespace
 }  // namespace polydem
 

@@ -45,6 +45,9 @@ struct ContactCache {
   /// a face is used only under its normal-cone certificate, so any value is safe.
   static constexpr std::uint16_t kNoFace = 0xFFFF;
   std::uint16_t manifold_face_a = kNoFace, manifold_face_b = kNoFace;
+  /// The faces of A and of B that the last clipped manifold used (state,
+  /// with manifold_clipped: ManifoldSettings::face_keep_angle keeps them).
+  std::uint16_t manifold_used_a = kNoFace, manifold_used_b = kNoFace;
   std::uint8_t simplex_count = 0;
   /// The last contact_manifold() on this cache clipped faces (state, not a
   /// hint: it selects ManifoldSettings::face_alignment_keep).
@@ -71,4 +74,4 @@ struct ContactCache {
 
 }  // namespace polydem
 
-static_assert(sizeof(polydem::ContactCache) <= 112, "ContactCache is meant to stay small");
+static_assert(sizeof(polydem::ContactCache) <= 120, "ContactCache is meant to stay small");

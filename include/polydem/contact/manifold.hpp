@@ -50,6 +50,12 @@ struct ManifoldSettings {
   /// not switch between the single point and the clip at every swing). The
   /// default, equal to face_alignment, has none; World uses cos 2.2 degrees.
   double face_alignment_keep = 0.9998;
+  /// With a cache whose last manifold was clipped, the faces that clip used
+  /// stay in use while each is within this angle [rad] of the best aligned
+  /// face of its body (hysteresis: a normal that wanders about the bisector
+  /// of two faces does not switch the clip's faces, and with them its whole
+  /// point set, at every swing). 0, the default: none. World uses 1 degree.
+  double face_keep_angle = 0.0;
   /// Clipped points up to this far above the reference plane are kept [m]
   /// (with their negative depth), for speculative contacts.
   double margin = 0.0;

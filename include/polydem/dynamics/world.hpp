@@ -65,7 +65,8 @@ struct WorldSettings {
   NarrowphaseSettings narrowphase;
   /// Face clipping: faces within 1.1 degrees of the normal, kept to 2.2
   /// degrees once clipped (hysteresis, ContactCache::manifold_clipped).
-  ManifoldSettings manifold{.face_alignment = 0.9998, .face_alignment_keep = 0.99926, .margin = 0.0};
+  ManifoldSettings manifold{
+      .face_alignment = 0.9998, .face_alignment_keep = 0.99926, .face_keep_angle = 0.017453292519943295, .margin = 0.0};
 };
 
 /// Thrown by step() when a body's state leaves the limits.
