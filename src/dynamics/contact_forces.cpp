@@ -351,14 +351,35 @@ void take_manifold(const ContactManifold& man, const ConvexContact& cc, double d
     cand[nc++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, depth, 0, 1, kSingleFeature};
     return;
   }
-  if (!ts || !man.clipped || man.kept <= nc) return;
-  std::vector<Candidate>& pts = ts->law_points;
-  pts.clear();
-  for (int i = 0; i < man.kept; ++i) {
-    const ManifoldPoint& mp = ts->contact.manifold_points[static_cast<std::size_t>(i)];
-    if (mp.depth > 0) pts.push_back({mp.position, man.reference_normal, mp.direction, mp.depth, 0, 1, mp.feature});
+  if (ts && man.clipped && man.kept > nc) {
+    std::vector<Candidate>& pts = ts->law_points;
+    pts.clear();
+    for (int i = 0; i < man.kept; ++i) {
+      const ManifoldPoint& mp = ts->contact.manifold_points[static_cast<std::size_t>(i)];
+      if (mp.depth > 0) pts.push_back({mp.position, man.reference_normal, mp.direction, mp.depth, 0, 1, mp.feature});
+    }
+    *all = pts.data(), *na = static_cast<int>(pts.size());
   }
-  *all = pts.data(), *na = static_cast<int>(pts.size());
+  if (!man.clipped) return;
+  // A clip whose energy depth, the smooth maximum (sum d_i^q)^(1/q) of its
+  // points, is below the contact's depth has missed the deepest feature (the
+  // normal lies in an edge's normal cone within the alignment of a face, and
+  // the other body's deepest vertex is beyond that face's sides): the single
+  // point takes over. Its energy 1/2 kn d^2 equals the clip's where the two
+  // meet, so the switch is continuous in energy (1e-6: the clip and the
+  // narrowphase agree on one vertex's depth only to their rounding).
+  const Candidate* ep = all && *all ? *all : cand;
+  const int en = all && *all ? *na : nc;
+  double dm = 0, sum = 0;
+  for (int i = 0; i < en; ++i) dm = std::max(dm, ep[i].depth);
+  for (int i = 0; i < en; ++i) {
+    const double r = ep[i].depth / dm, r2 = r * r, r4 = r2 * r2;
+    sum += r4 * r4;  // r^q, q = 8
+  }
+  if (dm * std::sqrt(std::sqrt(std::sqrt(sum))) >= (1 - 1e-6) * depth) return;
+  nc = 0;
+  cand[nc++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, depth, 0, 1, kSingleFeature};
+  if (all) *all = nullptr, *na = 0;
 }
 
 }  // namespace
