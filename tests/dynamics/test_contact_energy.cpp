@@ -26,6 +26,7 @@
 #include "../sanitized.hpp"
 #include "dyn_fixtures.hpp"
 #include "polydem/dynamics/world.hpp"
+#include "polydem/util/random.hpp"
 
 namespace polydem {
 namespace {
@@ -363,6 +364,79 @@ TEST(WallSolids, PebblesThrownAtEveryWallEdgeAndCornerStayInTheBox) {
                 steps, worst, r);
     EXPECT_GT(worst, 0.5 * r) << to_string(law) << ": a pebble went into or through a wall";
   }
+}
+
+}  // namespace
+}  // namespace polydem
+
+namespace polydem {
+namespace {
+
+// The manifold law's normal energy is never below the single point's,
+// 1/2 kn d^2 with d the contact's penetration depth from the narrowphase
+// (computed here on its own, cold): a clip that misses the deepest feature
+// (the normal within a face's alignment but the other body's deepest vertex
+// beyond that face's sides) gives way to the single point, so its energy
+// does not drop to its shallow points'. Two cut spheres, B pressed on a
+// random face of A near or past that face's edge, normal tilted up to a
+// degree, random orientation of B.
+TEST(ManifoldEnergy, NeverBelowTheSinglePointOfTheContactDepth) {
+  WorldSettings s;
+  s.laws.law = ContactLaw::manifold;
+  s.laws.material.kn = 1e5;
+  s.laws.material.friction = 0;
+  s.laws.restitution = 1;
+  World w(s);
+  const double r = 0.005;
+  const ConvexShape sa = test::cut_sphere_shape(r, 80, 0.5), sb = test::cut_sphere_shape(r, 60, 0.3);
+  const auto ia = w.add_shape(sa), ib = w.add_shape(sb);
+  w.add_polyhedron(ia, w.polyhedron_mass(ia, 2650), Vec3::Zero(), {1, 0, 0, 0}, BodyKind::fixed);
+  const auto b = w.add_polyhedron(ib, w.polyhedron_mass(ib, 2650), Vec3(0, 0, 3 * r));
+  Random rng(7);
+  ContactWorkspace ws;
+  int measured = 0, clipped = 0, worst_at = -1;
+  double worst = INFINITY;
+  std::vector<ContactRecord> rec;
+  const int poses = kSanitized ? 400 : 4000;
+  for (int k = 0; k < poses; ++k) {
+    const std::uint32_t f = static_cast<std::uint32_t>(rng.below(sa.face_count()));
+    const auto fv = sa.face(f);
+    Vec3 centre = Vec3::Zero();
+    double reach = 0;
+    for (std::uint32_t v : fv) centre += sa.vertices[v];
+    centre /= static_cast<double>(fv.size());
+    for (std::uint32_t v : fv) reach = std::max(reach, (sa.vertices[v] - centre).norm());
+    const Vec3 nf = sa.face_planes[f].normal;
+    const Vec3 t1 = nf.unitOrthogonal(), t2 = nf.cross(t1);
+    const double rho = 1.4 * reach * std::sqrt(rng.uniform()), az = rng.uniform(0, 2 * std::numbers::pi);
+    const Vec3 p = centre + rho * (std::cos(az) * t1 + std::sin(az) * t2);
+    const Vec3 u = Eigen::AngleAxisd(rng.uniform(0, 1) * std::numbers::pi / 180, t1) * nf;
+    Eigen::Quaterniond q(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    if (q.norm() < 1e-3) continue;
+    q.normalize();
+    const Mat3 rb = q.toRotationMatrix();
+    // B's lowest vertex along -u at p, pressed in by up to 1 % of r
+    std::uint32_t lo = 0;
+    for (std::uint32_t i = 1; i < sb.vertex_count(); ++i)
+      if ((rb * sb.vertices[i]).dot(u) < (rb * sb.vertices[lo]).dot(u)) lo = i;
+    const Vec3 xb = p - rng.uniform(0, 0.01) * r * u - rb * sb.vertices[lo];
+    const ConvexContact cc = collide(sa, Pose{Mat3::Identity(), Vec3::Zero()}, sb, Pose{rb, xb}, ws);
+    if (cc.status != ContactStatus::penetrating || !(cc.distance < 0)) continue;
+    w.set_position(b, xb);
+    w.set_orientation(b, {q.w(), q.x(), q.y(), q.z()});
+    w.refresh_forces();
+    w.contacts(rec);
+    if (rec.empty()) continue;
+    ++measured;
+    clipped += rec.size() > 1;
+    const double single = 0.5 * s.laws.material.kn * cc.distance * cc.distance;
+    const double ratio = w.energy().elastic_normal / single;
+    if (ratio < worst) worst = ratio, worst_at = k;
+  }
+  EXPECT_GT(measured, poses / 4);
+  EXPECT_GT(clipped, measured / 20);  // the case is exercised
+  // the law's depth and the cold narrowphase's agree to their tolerances
+  EXPECT_GT(worst, 1 - 1e-5) << "pose " << worst_at << " of " << measured << " (" << clipped << " clipped)";
 }
 
 }  // namespace
