@@ -21,17 +21,18 @@ using namespace polydem;
 namespace {
 
 void print_result(const ShearRunResult& r) {
-  std::printf("  %-8s %10s %10s %10s %10s %10s %9s %9s %8s\n", "sigma", "tau_peak", "d_peak", "tau_res", "tau_start",
-              "sigma_fb", "dilation", "e_load", "I");
-  std::printf("  %-8s %10s %10s %10s %10s %10s %9s %9s %8s\n", "[kPa]", "[kPa]", "[mm]", "[kPa]", "[kPa]", "[kPa]",
-              "[mm]", "", "");
+  std::printf("  %-8s %10s %10s %10s %10s %10s %9s %9s %9s %8s\n", "sigma", "tau_peak", "d_peak", "tau_res",
+              "tau_start", "sigma_fb", "dilation", "contract", "e_load", "I");
+  std::printf("  %-8s %10s %10s %10s %10s %10s %9s %9s %9s %8s\n", "[kPa]", "[kPa]", "[mm]", "[kPa]", "[kPa]", "[kPa]",
+              "[mm]", "[mm]", "", "");
   for (const StressResult& t : r.tests)
-    std::printf("  %-8.0f %10.2f %10.2f %10.2f %10.2f %10.2f %9.2f %9.3f %8.1e%s\n", t.normal_stress_kpa,
+    std::printf("  %-8.0f %10.2f %10.2f %10.2f %10.2f %10.2f %9.2f %9.2f %9.3f %8.1e%s\n", t.normal_stress_kpa,
                 t.nominal.peak_shear_stress_kpa, 1e3 * t.nominal.peak_shear_displacement_m,
                 t.nominal.residual_shear_stress_kpa, t.loading.shear_stress_kpa, t.plane_normal_stress_at_peak_kpa,
-                1e3 * t.max_dilation_m, t.void_ratio_after_loading, t.inertial_number,
+                1e3 * t.max_dilation_m, 1e3 * t.max_contraction_m, t.void_ratio_after_loading, t.inertial_number,
                 t.failure.empty() ? "" : "  (failed)");
-  std::printf("  (stresses on the nominal area L W; peak: the largest window mean; e_load: void ratio to the plate)\n");
+  std::printf("  (stresses on the nominal area L W; peak: the largest window mean; dilation / contract: the plate's\n"
+              "  highest rise above / deepest sinking below its start; e_load: void ratio to the plate)\n");
   if (r.has_fit) {
     std::printf("  Mohr-Coulomb, nominal area L W (main):     phi = %.1f deg, c = %.1f kPa, r2 = %.3f\n",
                 r.mohr_coulomb.friction_angle_deg, r.mohr_coulomb.cohesion_kpa, r.mohr_coulomb.r2);

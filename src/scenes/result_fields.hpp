@@ -50,6 +50,8 @@ inline constexpr Field<StressResult> kStressFields[] = {
     {"plane_normal_stress_at_peak_kpa", &StressResult::plane_normal_stress_at_peak_kpa},
     {"wall_vertical_force_at_peak_n", &StressResult::wall_vertical_force_at_peak},
     {"max_dilation_m", &StressResult::max_dilation_m},
+    {"max_contraction_m", &StressResult::max_contraction_m},
+    {"dilation_after_contraction_m", &StressResult::dilation_after_contraction_m},
     {"void_ratio_after_loading", &StressResult::void_ratio_after_loading},
     {"height_after_loading_m", &StressResult::height_after_loading},
     {"upper_box_height_m", &StressResult::upper_box_height},

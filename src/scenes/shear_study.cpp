@@ -611,12 +611,16 @@ bool continue_normal_stress(const ShearTestSpec& spec, const PreparedSample& sam
 
 void read_stress_curves(StressResult& r, const ShearTestSpec& spec) {
   std::vector<double> d, tau, sigma, tau_c, sigma_c;
-  r.max_dilation_m = 0;
+  r.max_dilation_m = r.max_contraction_m = r.dilation_after_contraction_m = 0;
+  double lowest = 0;
   for (const ShearRecord& rec : r.series) {
     d.push_back(rec.shear_displacement);
     tau.push_back(rec.shear_stress_kpa), sigma.push_back(rec.plate_stress_kpa);
     tau_c.push_back(rec.shear_stress_corrected_kpa), sigma_c.push_back(rec.plate_stress_corrected_kpa);
     r.max_dilation_m = std::max(r.max_dilation_m, rec.vertical_displacement);
+    lowest = std::min(lowest, rec.vertical_displacement);
+    r.max_contraction_m = std::max(r.max_contraction_m, -lowest);
+    r.dilation_after_contraction_m = std::max(r.dilation_after_contraction_m, rec.vertical_displacement - lowest);
   }
   r.nominal = read_curve(d, tau, sigma, spec.peak_window, spec.residual_fraction);
   r.corrected = read_curve(d, tau_c, sigma_c, spec.peak_window, spec.residual_fraction);

@@ -257,3 +257,32 @@ TEST(ShearMeasurement, TheQuickStartMakesEveryLibraryTheBundledScenesName) {
   }
   EXPECT_GE(scenes, 6);
 }
+
+namespace polydem {
+namespace {
+
+// The plate's path of a sample that first contracts, then dilates past its
+// start, sinks a little and rises again: the highest rise above the start,
+// the deepest sinking below it, and the largest rise above the lowest point
+// before (not above a later, higher low).
+TEST(ShearMeasurement, DilationAndContractionFromThePlatesPath) {
+  const double path_mm[] = {0, -1, -2, -1.5, -0.5, 0.5, 0.2, 0.8, -0.3, 0.1};
+  StressResult r;
+  for (int i = 0; i < 10; ++i) {
+    ShearRecord rec;
+    rec.shear_displacement = 1e-4 * (i + 1);
+    rec.shear_stress_kpa = rec.shear_stress_corrected_kpa = 10;
+    rec.plate_stress_kpa = rec.plate_stress_corrected_kpa = 50;
+    rec.vertical_displacement = 1e-3 * path_mm[i];
+    r.series.push_back(rec);
+  }
+  ShearTestSpec spec;
+  spec.peak_window = 2e-4;
+  read_stress_curves(r, spec);
+  EXPECT_NEAR(r.max_dilation_m, 0.8e-3, 1e-15);
+  EXPECT_NEAR(r.max_contraction_m, 2e-3, 1e-15);
+  EXPECT_NEAR(r.dilation_after_contraction_m, 2.8e-3, 1e-15);
+}
+
+}  // namespace
+}  // namespace polydem

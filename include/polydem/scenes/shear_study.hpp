@@ -145,7 +145,11 @@ struct StressResult {
   CurveFigures corrected;                  ///< both on W (L - d): the second fit
   double plane_normal_stress_at_peak_kpa = 0;  ///< force-balance normal stress (L W) over the nominal peak's window
   double wall_vertical_force_at_peak = 0;  ///< [N], mean over the nominal peak's window
-  double max_dilation_m = 0;
+  double max_dilation_m = 0;               ///< highest rise of the plate above its height at the start [m]
+  double max_contraction_m = 0;            ///< deepest sinking of the plate below that height (>= 0) [m]
+  /// Largest rise of the plate above its lowest point before it [m]: the
+  /// dilation of a sample that first contracts.
+  double dilation_after_contraction_m = 0;
   /// Void ratio L W h / V_solid - 1 with h the plate's height after loading
   /// (the loaded sample's top: not the highest grain) [-]; and h [m].
   double void_ratio_after_loading = 0, height_after_loading = 0;
