@@ -113,13 +113,24 @@ void state_io(IO& io, W& w) {
   io.vec(w.driven_disp);
 }
 
+/// The layout of what state_io writes as raw bytes: a saved World restores
+/// only into a build whose Impl and element types have the same sizes (a
+/// PairSlot that grew would otherwise be read shifted, without an error).
+std::uint64_t layout_code() {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the sizes
+  for (std::uint64_t v : {sizeof(World::Impl), sizeof(PairSlot), sizeof(BodyPair), sizeof(Wall), sizeof(ContactCache),
+                          sizeof(EnergyTerms), sizeof(WorldSettings)})
+    for (int k = 0; k < 8; ++k) h = (h ^ ((v >> (8 * k)) & 0xFF)) * 1099511628211ull;
+  return h;
+}
+
 }  // namespace
 
 
 std::vector<std::byte> World::save() const {
   Writer wr;
   wr.pod(kMagic);
-  wr.pod<std::uint64_t>(sizeof(Impl));
+  wr.pod<std::uint64_t>(layout_code());
   const Impl& w = *impl_;
   // settings hold only plain data (numbers and enums)
   state_io(wr, w);
@@ -135,7 +146,7 @@ void World::restore(std::span<const std::byte> bytes) {
   std::uint64_t magic = 0, size = 0;
   rd.pod(magic);
   rd.pod(size);
-  if (magic != kMagic || size != sizeof(Impl))
+  if (magic != kMagic || size != layout_code())
     throw std::invalid_argument("World::restore: not a World saved by this build (magic or layout differs)");
   auto w = std::make_unique<Impl>();
   state_io(rd, *w);

@@ -92,6 +92,16 @@ TEST(Determinism, CopyAndSaveRestoreContinueBitwise) {
   std::vector<std::byte> bad = bytes;
   bad.resize(bad.size() / 2);
   EXPECT_THROW(restored.restore(bad), std::invalid_argument);
+  // a buffer from a build whose layout differs (here: its layout code
+  // altered, bytes 8-15 after the magic) is refused, not read shifted
+  std::vector<std::byte> other = bytes;
+  other[8] ^= std::byte{1};
+  try {
+    restored.restore(other);
+    ADD_FAILURE() << "restored a World of another layout";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not a World saved by this build"), std::string::npos) << e.what();
+  }
 }
 
 // Spheres on a lattice closer than their final diameter grow from half size
