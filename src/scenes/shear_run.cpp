@@ -482,8 +482,9 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     if (t.energy_balance_error > 0.05) {
       std::ostringstream os;
       os << t.normal_stress_kpa << " kPa: energy balance error " << t.energy_balance_error
-         << ": the dissipated energy exceeds the work of the walls (the contact law is not conservative "
-            "for these contacts; the volume law is: docs/dynamics.md)";
+         << " (|change of the mechanical energy - work of the walls + dissipation| over the larger of the "
+            "work and the dissipation): the contacts made or lost that share of the energy while shearing "
+            "(docs/dynamics.md, \"Contacts\", says where it comes from for each law)";
       r.warnings.push_back(os.str());
     }
     if (t.inertial_number > 1e-3) {
