@@ -343,12 +343,13 @@ void restiffen_volume_spring(PairSlot& s, double ks) {
 /// points, see World::Impl::compute_wall).
 void take_manifold(const ContactManifold& man, const ConvexContact& cc, double depth, Candidate* cand, int& nc,
                    ThreadScratch* ts = nullptr, Candidate** all = nullptr, int* na = nullptr) {
+  const Candidate single{0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, depth, 0, 1, kSingleFeature};
   for (int i = 0; i < man.count; ++i) {
     const ManifoldPoint& mp = man.points[i];
     if (mp.depth > 0) cand[nc++] = {mp.position, man.reference_normal, mp.direction, mp.depth, 0, 1, mp.feature};
   }
   if (nc == 0) {
-    cand[nc++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, depth, 0, 1, kSingleFeature};
+    cand[nc++] = single;
     return;
   }
   if (ts && man.clipped && man.kept > nc) {
@@ -378,7 +379,7 @@ void take_manifold(const ContactManifold& man, const ConvexContact& cc, double d
   }
   if (dm * std::sqrt(std::sqrt(std::sqrt(sum))) >= (1 - 1e-6) * depth) return;
   nc = 0;
-  cand[nc++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, depth, 0, 1, kSingleFeature};
+  cand[nc++] = single;
   if (all) *all = nullptr, *na = 0;
 }
 

@@ -40,6 +40,16 @@ Quat4 axis_angle(const Vec3& axis, double angle) {
 Eigen::Quaterniond eq(const Quat4& q) { return {q[0], q[1], q[2], q[3]}; }
 Quat4 qa(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
 
+// Settings of the conservation tests: the law alone, kn 1e5, frictionless, undamped.
+WorldSettings elastic_settings(ContactLaw law) {
+  WorldSettings s;
+  s.laws.law = law;
+  s.laws.material.kn = 1e5;
+  s.laws.material.friction = 0;
+  s.laws.restitution = 1;
+  return s;
+}
+
 struct Loop {
   Vec3 x0;                 // B's centre at t = 0
   Eigen::Quaterniond q0;   // B's orientation at t = 0
@@ -70,11 +80,7 @@ struct LoopResult {
 };
 
 LoopResult run_loop(ContactLaw law, const Loop& l, int n) {
-  WorldSettings s;
-  s.laws.law = law;
-  s.laws.material.kn = 1e5;
-  s.laws.material.friction = 0;
-  s.laws.restitution = 1;
+  const WorldSettings s = elastic_settings(law);
   World w(s);
   const double a = 0.005;
   const auto shp = w.add_shape(test::box_shape(a, a, a));
@@ -189,11 +195,7 @@ INSTANTIATE_TEST_SUITE_P(Laws, LoopWork, ::testing::Values(ContactLaw::point, Co
 // round (so the deepest corner goes round all 24) while it bobs and slides:
 // no net work, and the four did change.
 TEST(LoopWork, ManyCornerFaceOnAWallKeepsItsEnergyWhereTheFourChange) {
-  WorldSettings s;
-  s.laws.law = ContactLaw::manifold;
-  s.laws.material.kn = 1e5;
-  s.laws.material.friction = 0;
-  s.laws.restitution = 1;
+  const WorldSettings s = elastic_settings(ContactLaw::manifold);
   World w(s);
   const double r = 0.005, hz = 0.003, d0 = 1e-4;
   std::vector<Vec3> corners;
@@ -381,11 +383,7 @@ namespace {
 // random face of A near or past that face's edge, normal tilted up to a
 // degree, random orientation of B.
 TEST(ManifoldEnergy, NeverBelowTheSinglePointOfTheContactDepth) {
-  WorldSettings s;
-  s.laws.law = ContactLaw::manifold;
-  s.laws.material.kn = 1e5;
-  s.laws.material.friction = 0;
-  s.laws.restitution = 1;
+  const WorldSettings s = elastic_settings(ContactLaw::manifold);
   World w(s);
   const double r = 0.005;
   const ConvexShape sa = test::cut_sphere_shape(r, 80, 0.5), sb = test::cut_sphere_shape(r, 60, 0.3);

@@ -57,10 +57,10 @@ struct PreparedSample {
 /// main fit, and what the servo holds) or the corrected area W (L - |d|) of
 /// the halves' overlap at shear displacement d [m].
 double nominal_area(const ShearBox& box);                 ///< L W [m^2]
-double corrected_area(const ShearBox& box, double d);
+double corrected_area(const ShearBox& box, double d);     ///< W (L - |d|) [m^2], at least 1e-9 L W
 /// The void ratio of solids of volume solid_volume [m^3] filling the nominal
 /// box L W (lower + gap + upper height): the sample's target, L W H / V_s - 1.
-double void_ratio_of_box(const ShearBox& box, double solid_volume);     ///< W (L - |d|) [m^2], at least 1e-9 L W
+double void_ratio_of_box(const ShearBox& box, double solid_volume);
 
 /// One row of a normal stress's time series. Box forces are means since the
 /// last row; "_now" figures are the row's step alone. Stresses without
