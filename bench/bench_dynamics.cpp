@@ -178,7 +178,14 @@ Packing& packing(bool spheres, ContactLaw law) {
   return cache.emplace(key, std::move(p)).first->second;
 }
 
-void run(benchmark::State& state, bool spheres, ContactLaw law, int threads = 2) {
+/// The held-manifold variant's ManifoldSettings::persist_motion
+/// (POLYDEM_BENCH_PERSIST; default the scenes' default).
+double bench_persist() {
+  const char* e = std::getenv("POLYDEM_BENCH_PERSIST");
+  return e ? std::atof(e) : 1e-4;
+}
+
+void run(benchmark::State& state, bool spheres, ContactLaw law, int threads = 2, double persist = 0) {
   Packing* pk = nullptr;
   try {
     pk = &packing(spheres, law);
@@ -187,9 +194,10 @@ void run(benchmark::State& state, bool spheres, ContactLaw law, int threads = 2)
     return;
   }
   World& w = *pk->world;
-  if (w.settings().threads != threads) {
+  if (w.settings().threads != threads || w.settings().manifold.persist_motion != persist) {
     WorldSettings s = w.settings();
     s.threads = threads;
+    s.manifold.persist_motion = persist;
     w.set_settings(s);
   }
   w.reset_profile();
@@ -221,23 +229,25 @@ void run(benchmark::State& state, bool spheres, ContactLaw law, int threads = 2)
   const double tot = p.total > 0 ? p.total : 1;
   std::printf(
       "profile %-22s steps %llu: broadphase %.1f%%, narrowphase+manifold+laws %.1f%%, reduction+damping %.1f%%, "
-      "integration %.1f%%; warm-cache share %.1f%% of %llu pair queries; list rebuilds %llu\n",
+      "integration %.1f%%; warm-cache share %.1f%% of %llu pair queries; %llu held manifolds; list rebuilds %llu\n",
       spheres ? "sphere" : to_string(law).c_str(), static_cast<unsigned long long>(p.steps), 100 * p.broadphase / tot,
       100 * p.narrowphase / tot, 100 * p.laws / tot, 100 * p.integration / tot,
       p.pair_queries ? 100.0 * p.cache_hits / p.pair_queries : 0.0, static_cast<unsigned long long>(p.pair_queries),
-      static_cast<unsigned long long>(p.list_rebuilds));
+      static_cast<unsigned long long>(p.held), static_cast<unsigned long long>(p.list_rebuilds));
 }
 
 }  // namespace
 
 static void BM_SettledPacking_point(benchmark::State& s) { run(s, false, ContactLaw::point); }
 static void BM_SettledPacking_manifold(benchmark::State& s) { run(s, false, ContactLaw::manifold); }
+static void BM_SettledPacking_held(benchmark::State& s) { run(s, false, ContactLaw::manifold, 2, bench_persist()); }
 static void BM_SettledPacking_volume(benchmark::State& s) { run(s, false, ContactLaw::volume); }
 static void BM_SettledPacking_sphere(benchmark::State& s) { run(s, true, ContactLaw::point); }
 // one thread: the per-core figure to set beside LIGGGHTS' (one core)
 static void BM_SettledPacking_sphere1(benchmark::State& s) { run(s, true, ContactLaw::point, 1); }
 BENCHMARK(BM_SettledPacking_point)->Name("BM_SettledPacking/polyhedron_point")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SettledPacking_manifold)->Name("BM_SettledPacking/polyhedron_manifold")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SettledPacking_held)->Name("BM_SettledPacking/polyhedron_manifold_held")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SettledPacking_volume)->Name("BM_SettledPacking/polyhedron_volume")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SettledPacking_sphere)->Name("BM_SettledPacking/sphere")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SettledPacking_sphere1)->Name("BM_SettledPacking/sphere_1thread")->Unit(benchmark::kMillisecond)->UseRealTime();

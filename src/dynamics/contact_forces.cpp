@@ -227,13 +227,14 @@ void clear_totals(PairSlot& s) {
   s.depth = 0;
   s.force_b = s.torque_a = s.torque_b = s.couple = Vec3::Zero();
   s.elastic_n = s.elastic_t = s.friction_loss = s.viscous_loss = 0;
-  s.from_cache = s.queried = false;
+  s.from_cache = s.queried = s.from_hold = false;
 }
 
 /// The contact ended: its points' spring energy is dissipated.
 void end_contact(PairSlot& s) {
   for (int j = 0; j < s.count; ++j) s.friction_loss += 0.5 * s.points[j].ks * s.points[j].shear.squaredNorm();
   s.count = 0;
+  s.held.clear();
 }
 
 void restiffen_volume_spring(PairSlot& s, double ks);
@@ -383,6 +384,25 @@ void take_manifold(const ContactManifold& man, const ConvexContact& cc, double d
   if (all) *all = nullptr, *na = 0;
 }
 
+/// The slot's held manifold at poses pa, pb (persistent_manifold.hpp) as the
+/// law's candidates, its points with positive depth; false (nothing taken)
+/// when nothing is held, the motion since the clip exceeds `tolerance` [m] or
+/// no point is below the reference face: then the caller queries and clips.
+bool take_held(PairSlot& s, const Pose& pa, const Pose& pb, double scale_a, double scale_b, double tolerance,
+               double reach_b, Candidate* cand, int& nc, double& depth) {
+  ContactManifold man;
+  if (!(tolerance > 0) || !update_held_manifold(s.held, pa, pb, scale_a, scale_b, tolerance, reach_b, man)) return false;
+  for (int i = 0; i < man.count; ++i) {
+    const ManifoldPoint& mp = man.points[i];
+    if (mp.depth > 0) {
+      cand[nc++] = {mp.position, man.reference_normal, mp.direction, mp.depth, 0, 1, mp.feature};
+      depth = std::max(depth, mp.depth);
+    }
+  }
+  s.from_hold = nc > 0;
+  return s.from_hold;
+}
+
 }  // namespace
 
 void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
@@ -442,11 +462,16 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
     const ConvexShape& sa = body_shape(a);
     const ConvexShape& sb = body_shape(b);
     const Pose pa{rot[a], x[a]}, pb{rot[b], x[b]};
-    const ConvexContact cc = collide(sa, pa, sb, pb, s.cache, ts.contact, settings.narrowphase);
-    s.queried = true;
-    s.from_cache = cc.from_cache;
+    // A held manifold (persistent_manifold.hpp) while the bodies have barely
+    // moved since its clip: no query, no clip.
+    const double hold_tol = settings.manifold.persist_motion * std::min(radius[a], radius[b]);
+    const bool held = law.law == ContactLaw::manifold &&
+                      take_held(s, pa, pb, scale[a], scale[b], hold_tol, radius[b], cand, nc, contact_depth);
+    if (held) sharing = Sharing::shared;
+    const ConvexContact cc = held ? ConvexContact{} : collide(sa, pa, sb, pb, s.cache, ts.contact, settings.narrowphase);
+    if (!held) s.queried = true, s.from_cache = cc.from_cache, s.held.clear();
     const bool overlapping = cc.status == ContactStatus::penetrating || cc.status == ContactStatus::failed;
-    if (overlapping && cc.distance < 0) {
+    if (!held && overlapping && cc.distance < 0) {
       contact_depth = -cc.distance;
       if (law.law == ContactLaw::volume) {
         // GJK/EPA (warm) only decides whether the exact overlap is worth computing.
@@ -469,6 +494,8 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
         const ContactManifold man = contact_manifold(sa, pa, sb, pb, cc, s.cache, ts.contact, settings.manifold);
         sharing = Sharing::shared;
         take_manifold(man, cc, contact_depth, cand, nc);
+        if (hold_tol > 0 && nc > 0 && cand[0].feature != kSingleFeature)
+          hold_manifold(man, pa, pb, scale[a], scale[b], s.held);
       }
     }
   } else if (ka == ShapeKind::polyhedron || kb == ShapeKind::polyhedron) {
@@ -670,11 +697,19 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
     box.bounding_radius = half.norm();
     const ConvexShape& shp = body_shape(b);
     const Pose pose{rot[b], x[b]};
-    const ConvexContact cc = collide(box, box_pose, shp, pose, s.cache, ts.contact, settings.narrowphase);
-    s.queried = true;
-    s.from_cache = cc.from_cache;
+    // A held manifold (persistent_manifold.hpp), in the wall's own frame: the
+    // box's face and its real edges are fixed there (the window's cut faces,
+    // which move with the body, are out of its reach). Held only while the
+    // clip's four points are all its points (no separate energy points).
+    const Pose wall_pose{wall_rot, w.centre};
+    const double hold_tol = settings.manifold.persist_motion * radius[b];
+    const bool held = law.law == ContactLaw::manifold &&
+                      take_held(s, wall_pose, pose, 1, scale[b], hold_tol, radius[b], cand, nc, contact_depth);
+    if (held) sharing = Sharing::shared;
+    const ConvexContact cc = held ? ConvexContact{} : collide(box, box_pose, shp, pose, s.cache, ts.contact, settings.narrowphase);
+    if (!held) s.queried = true, s.from_cache = cc.from_cache, s.held.clear();
     const bool overlapping = cc.status == ContactStatus::penetrating || cc.status == ContactStatus::failed;
-    if (overlapping && cc.distance < 0) {
+    if (!held && overlapping && cc.distance < 0) {
       contact_depth = -cc.distance;
       if (law.law == ContactLaw::volume) {
         const double area_ref = max_face_area[shape_index[b]] * scale[b] * scale[b];
@@ -695,6 +730,8 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
         const ContactManifold man = contact_manifold(box, box_pose, shp, pose, cc, s.cache, ts.contact, settings.manifold);
         sharing = Sharing::shared;
         take_manifold(man, cc, contact_depth, cand, nc, &ts, &all, &na);
+        if (hold_tol > 0 && nc > 0 && !all && man.kept == man.count && cand[0].feature != kSingleFeature)
+          hold_manifold(man, wall_pose, pose, 1, scale[b], s.held);
       }
     }
   } else if (law.law == ContactLaw::volume) {

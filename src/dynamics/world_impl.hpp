@@ -10,6 +10,7 @@
 #include "polydem/contact/contact_cache.hpp"
 #include "polydem/contact/contact_workspace.hpp"
 #include "polydem/contact/pair_list.hpp"
+#include "polydem/contact/persistent_manifold.hpp"
 #include "polydem/dynamics/world.hpp"
 
 namespace polydem {
@@ -44,6 +45,7 @@ struct PairSlot {
   std::uint32_t a = 0, b = 0;  ///< bodies (a < b); for wall slots a = wall, b = body
   int count = 0;               ///< active points (this step)
   bool from_cache = false, queried = false;
+  bool from_hold = false;  ///< this step's points came from the held manifold (no query)
   double depth = 0;             ///< contact depth [m]
   // totals of this step: force on b, torques on a and b about their centres
   Vec3 force_b = Vec3::Zero(), torque_a = Vec3::Zero(), torque_b = Vec3::Zero();
@@ -51,6 +53,7 @@ struct PairSlot {
   Vec3 normal = Vec3::UnitZ();  ///< from a to b (walls: from the body into the wall)
   Vec3 couple = Vec3::Zero();      ///< volume law: pure couple on b (included in torque_b; a gets -couple)
   ContactCache cache;
+  PersistentManifold held;  ///< the last clip, while ManifoldSettings::persist_motion allows
   PointState points[kMaxPoints];
   PointResult result[kMaxPoints];
 };

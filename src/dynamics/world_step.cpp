@@ -179,12 +179,14 @@ void World::Impl::evaluate_forces() {
     energy.friction_dissipated += s.friction_loss;
     dn += s.viscous_loss;
     if (s.queried) ++profile.pair_queries, profile.cache_hits += s.from_cache;
+    profile.held += s.from_hold;
   }
   // wall totals accumulate in place (no per-step buffers)
   for (Wall& wl : walls) wl.force = wl.torque = Vec3::Zero();
   for (std::size_t k = 0; k < wall_slots.size(); ++k) {
     const PairSlot& s = wall_slots[k];
     if (s.count == 0) continue;
+    profile.held += s.from_hold;
     if (overlap_violation < 0 && s.depth > olim * radius[s.b])
       overlap_violation = static_cast<std::int64_t>(slots.size() + k);
     contact_force[s.b] += s.force_b;

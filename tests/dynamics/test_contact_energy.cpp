@@ -77,10 +77,12 @@ struct LoopResult {
   double loop_work = 0, energy_mean = 0, energy_min = 1e300, half_work = 0, half_drop = 0;
   bool points_fixed = true;
   std::size_t points = 0;
+  std::uint64_t held = 0;  // evaluations from a held manifold
 };
 
-LoopResult run_loop(ContactLaw law, const Loop& l, int n) {
-  const WorldSettings s = elastic_settings(law);
+LoopResult run_loop(ContactLaw law, const Loop& l, int n, double persist = 0) {
+  WorldSettings s = elastic_settings(law);
+  s.manifold.persist_motion = persist;
   World w(s);
   const double a = 0.005;
   const auto shp = w.add_shape(test::box_shape(a, a, a));
@@ -90,6 +92,13 @@ LoopResult run_loop(ContactLaw law, const Loop& l, int n) {
   LoopResult r;
   std::vector<ContactRecord> rec;
   std::vector<double> g(n + 1), e(n + 1);
+  if (persist > 0) {
+    // the clip at the first pose, held from then on
+    const PathPoint p = path(l, 0);
+    w.set_position(b, p.x);
+    w.set_orientation(b, qa(p.q));
+    w.refresh_forces();
+  }
   for (int k = 0; k <= n; ++k) {
     const double t = 2 * kPi * k / n;
     const PathPoint p = path(l, t);
@@ -110,6 +119,7 @@ LoopResult run_loop(ContactLaw law, const Loop& l, int n) {
   for (int k = 1; k < h; ++k) sum += (k % 2 ? 4 : 2) * g[k];
   r.half_work = sum * (2 * kPi / n) / 3;
   r.half_drop = e[0] - e[h];
+  r.held = w.profile().held;
   return r;
 }
 
@@ -188,12 +198,80 @@ TEST_P(LoopWork, NormalForceIsTheGradientOfTheLawsEnergy) {
 INSTANTIATE_TEST_SUITE_P(Laws, LoopWork, ::testing::Values(ContactLaw::point, ContactLaw::manifold, ContactLaw::volume),
                          [](const auto& info) { return to_string(info.param); });
 
+// A held manifold (ManifoldSettings::persist_motion) is the exact gradient of
+// its energy: the same loops with a tolerance the whole loop stays within,
+// so the first pose's clip is held all the way round.
+TEST(LoopWork, HeldManifoldIsTheGradientOfItsEnergy) {
+  for (const Case& c : cases()) {
+    if (c.manifold_points < 2) continue;  // a single point is never held
+    const int n = 400;
+    const LoopResult r = run_loop(ContactLaw::manifold, c.loop, n, 0.5);
+    std::printf("held %-16s points %zu, %llu held evaluations: loop work %.3e J, mean energy %.3e J (ratio %.2e); "
+                "quarter loop: work %.6e J, energy drop %.6e J\n",
+                c.name, r.points, static_cast<unsigned long long>(r.held), r.loop_work, r.energy_mean,
+                std::abs(r.loop_work) / r.energy_mean, r.half_work, r.half_drop);
+    ASSERT_TRUE(r.points_fixed) << c.name;
+    ASSERT_GT(r.energy_min, 0) << c.name;
+    EXPECT_EQ(r.held, static_cast<std::uint64_t>(n + 1)) << c.name << ": every pose is held";
+    EXPECT_LT(std::abs(r.loop_work), 1e-9 * r.energy_mean) << c.name;
+    EXPECT_NEAR(r.half_work, r.half_drop, 1e-6 * r.energy_mean + 1e-6 * std::abs(r.half_drop)) << c.name;
+    EXPECT_GT(std::abs(r.half_drop), 1e-3 * r.energy_mean) << c.name;
+  }
+}
+
 // A face of many corners on a wall: the manifold law's energy takes every
 // corner below the wall's face, while the four points of the reduction (the
 // springs' points) change as the deepest corner moves round the face. A
 // 24-gon prism pressed 0.1 mm into a rectangle wall, its tilt turning once
 // round (so the deepest corner goes round all 24) while it bobs and slides:
 // no net work, and the four did change.
+// The held manifold against a rectangle wall: a cube 0.1 mm into the wall's
+// face, tilting, sliding and bobbing round a loop, with a tolerance the loop
+// stays within: the clip of the first pose is held in the wall's frame all
+// the way round, and its forces do no net work.
+TEST(LoopWork, HeldManifoldOnAWallIsTheGradientOfItsEnergy) {
+  WorldSettings s = elastic_settings(ContactLaw::manifold);
+  s.manifold.persist_motion = 0.5;
+  World w(s);
+  const double a = 0.005, d0 = 1e-4;
+  const auto shp = w.add_shape(test::box_shape(a, a, a));
+  w.add_wall(Wall::rectangle(Vec3::Zero(), Vec3::UnitZ(), Vec3::UnitX(), 0.05, 0.05));
+  const Vec3 x0(0.001, -0.002, a - d0);
+  const auto b = w.add_polyhedron(shp, w.polyhedron_mass(shp, 2650), x0, {1, 0, 0, 0});
+  const double tilt = 4e-3, ax = 2e-4, az = 1e-5;
+  auto at = [&](double t) {
+    PathPoint p;
+    const double phi = tilt * std::sin(t), chi = 0.5 * tilt * std::cos(t);
+    const Eigen::Quaterniond ry(Eigen::AngleAxisd(phi, Vec3::UnitY())), rx(Eigen::AngleAxisd(chi, Vec3::UnitX()));
+    p.q = ry * rx;
+    p.w = tilt * std::cos(t) * Vec3::UnitY() - 0.5 * tilt * std::sin(t) * (ry * Vec3::UnitX());
+    p.x = x0 + Vec3(ax * std::sin(t), 0, az * std::sin(2 * t));
+    p.v = Vec3(ax * std::cos(t), 0, 2 * az * std::cos(2 * t));
+    return p;
+  };
+  const int n = 400;
+  std::vector<double> g(n + 1);
+  double energy = 0;
+  std::vector<ContactRecord> rec;
+  for (int k = -1; k <= n; ++k) {  // k = -1: the clip that is held
+    const PathPoint p = at(2 * kPi * std::max(k, 0) / n);
+    w.set_position(b, p.x);
+    w.set_orientation(b, qa(p.q));
+    w.refresh_forces();
+    if (k < 0) continue;
+    g[k] = w.force(b).dot(p.v) + w.torque(b).dot(p.w);
+    energy += w.energy().elastic_normal / n;
+    w.contacts(rec);
+    ASSERT_EQ(rec.size(), 4u) << "sample " << k;
+  }
+  double loop = 0;
+  for (int k = 0; k < n; ++k) loop += g[k] * (2 * kPi / n);
+  std::printf("held cube on a wall, %llu held evaluations: loop work %.3e J, mean energy %.3e J (ratio %.2e)\n",
+              static_cast<unsigned long long>(w.profile().held), loop, energy, std::abs(loop) / energy);
+  EXPECT_EQ(w.profile().held, static_cast<std::uint64_t>(n + 1));
+  EXPECT_LT(std::abs(loop), 1e-9 * energy);
+}
+
 TEST(LoopWork, ManyCornerFaceOnAWallKeepsItsEnergyWhereTheFourChange) {
   const WorldSettings s = elastic_settings(ContactLaw::manifold);
   World w(s);

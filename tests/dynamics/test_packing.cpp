@@ -13,8 +13,9 @@ namespace {
 
 // n cut-sphere particles (a few distinct shapes) on a jittered lattice above
 // the floor of a box of five walls, random orientations, under gravity.
-World falling_box(int n, int threads, ContactLaw law, std::uint64_t seed = 7) {
+World falling_box(int n, int threads, ContactLaw law, std::uint64_t seed = 7, double persist = 0) {
   WorldSettings s;
+  s.manifold.persist_motion = persist;
   s.laws.law = law;
   s.laws.material.kn = 1e5;
   s.laws.restitution = 0.5;
@@ -73,6 +74,28 @@ TEST(Determinism, BitwiseSameForSameInputAndAcrossThreadCounts) {
   EXPECT_GT(a.contact_count(), 0u);
   EXPECT_TRUE(same_state(a, b));
   EXPECT_TRUE(same_state(a, c)) << "the reduction order does not depend on the thread count";
+}
+
+// Held manifolds (ManifoldSettings::persist_motion) change nothing of that:
+// each slot's hold is its own state, decided from its own bodies' poses.
+TEST(Determinism, HeldManifoldsBitwiseAcrossThreadCountsAndThroughSaveRestore) {
+  World a = falling_box(32, 2, ContactLaw::manifold, 7, 1e-3);
+  World c = falling_box(32, 1, ContactLaw::manifold, 7, 1e-3);
+  std::int64_t steps = 0;
+  while (a.contact_count() <= 8 && steps < 200000) a.step(100), steps += 100;
+  ASSERT_GT(a.contact_count(), 8u);
+  steps += static_cast<std::int64_t>(0.02 / a.time_step().used * test::test_scale());
+  a.step(steps - a.step_count());
+  c.step(steps);
+  EXPECT_GT(a.profile().held, 0u) << "no manifold was held: not a test of holding";
+  EXPECT_TRUE(same_state(a, c));
+  const std::vector<std::byte> bytes = a.save();
+  World restored;
+  restored.restore(bytes);
+  const int more = static_cast<int>(500 * test::test_scale());
+  a.step(more);
+  restored.step(more);
+  EXPECT_TRUE(same_state(a, restored)) << "the holds are part of the saved state";
 }
 
 TEST(Determinism, CopyAndSaveRestoreContinueBitwise) {

@@ -44,6 +44,10 @@ struct ShearTestSpec {
   /// The volume law's calibration (contact.volume_calibration; LawSettings).
   VolumeCalibration volume_calibration = VolumeCalibration::largest_face;
   double gravity = 9.81;  ///< [m/s^2], along -z
+  /// Manifold law: a clip is held while the bodies have moved relative to
+  /// each other by at most this fraction of the smaller bounding radius
+  /// (contact.persist_motion; ManifoldSettings::persist_motion). 0: clip every step.
+  double persist_motion = 0.0;
 
   std::vector<double> normal_stress_kpa{50, 100, 150, 200};
   /// Lower box velocity [m/s]; 0: chosen so that the inertial number is

@@ -1,0 +1,142 @@
+// Held manifolds (persistent_manifold.hpp) against a fresh query and clip at
+// the same poses, and the held depths' gradient against finite differences.
+//
+// Poses: B (a cut particle) pressed by up to 1 % of its size into a random
+// face of A, tilted by up to 1 degree, so that the contact clips; then B moved
+// by a random rigid motion of a given size. A held incident vertex is the same
+// material point as the fresh clip's: its depth must agree to rounding. Every
+// held point's depth must follow the motion bound: a held point moves with the
+// incident body, so its depth changes by at most the bound from the clip's.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "polydem/contact/convex_contact.hpp"
+#include "polydem/contact/manifold.hpp"
+#include "polydem/contact/persistent_manifold.hpp"
+#include "test_narrow_fixtures.hpp"
+
+namespace polydem {
+namespace {
+
+using testing::Library;
+using testing::random_unit;
+
+/// An incident vertex of the clip: neither of its two plane labels is a
+/// reference side (manifold.cpp packs a point's labels as (first << 16) |
+/// second, with 0x8000 marking a reference side).
+bool incident_vertex(std::uint64_t feature) {
+  const std::uint32_t l = static_cast<std::uint32_t>(feature);
+  return ((l >> 16) & 0x8000u) == 0 && (l & 0x8000u) == 0;
+}
+
+struct Pressed {
+  Pose pa, pb;
+  ConvexContact cc;
+  ContactManifold man;
+};
+
+/// B pressed into a random face of A (see the top of the file); false when the
+/// pose does not clip.
+bool press(const ConvexShape& sa, const ConvexShape& sb, Random& rng, ContactWorkspace& ws, Pressed& out) {
+  const std::uint32_t f = static_cast<std::uint32_t>(rng.below(sa.face_count()));
+  const auto fv = sa.face(f);
+  Vec3 centre = Vec3::Zero();
+  for (std::uint32_t v : fv) centre += sa.vertices[v];
+  centre /= static_cast<double>(fv.size());
+  const Vec3 nf = sa.face_planes[f].normal;
+  const Vec3 t1 = nf.unitOrthogonal();
+  const Vec3 u = Eigen::AngleAxisd(rng.uniform(0, 1) * std::numbers::pi / 180, t1) * nf;
+  // B's face most opposed to u, turned to face -u exactly, then tilted
+  std::uint32_t g = 0;
+  const Mat3 r0 = testing::random_rotation(rng);
+  for (std::uint32_t k = 1; k < sb.face_count(); ++k)
+    if ((r0 * sb.face_planes[k].normal).dot(u) < (r0 * sb.face_planes[g].normal).dot(u)) g = k;
+  const Mat3 turn = Eigen::Quaterniond::FromTwoVectors(r0 * sb.face_planes[g].normal, -u).toRotationMatrix();
+  const Mat3 tilt = Eigen::AngleAxisd(rng.uniform(0, 0.8) * std::numbers::pi / 180, random_unit(rng)).toRotationMatrix();
+  const Mat3 rb = tilt * turn * r0;
+  std::uint32_t lo = 0;
+  for (std::uint32_t i = 1; i < sb.vertex_count(); ++i)
+    if ((rb * sb.vertices[i]).dot(u) < (rb * sb.vertices[lo]).dot(u)) lo = i;
+  const double r = sb.bounding_radius;
+  const Vec3 lateral = rng.uniform(-0.3, 0.3) * r * t1;
+  out.pa = Pose{Mat3::Identity(), Vec3::Zero()};
+  out.pb = Pose{rb, Vec3(centre + lateral - rng.uniform(0.001, 0.01) * r * u - rb * sb.vertices[lo])};
+  out.cc = collide(sa, out.pa, sb, out.pb, ws);
+  if (out.cc.status != ContactStatus::penetrating || !(out.cc.distance < 0)) return false;
+  out.man = contact_manifold(sa, out.pa, sb, out.pb, out.cc, ws);
+  return out.man.clipped && out.man.count > 1;
+}
+
+Pose moved(const Pose& p, Random& rng, double distance, double angle) {
+  const Mat3 turn = Eigen::AngleAxisd(angle, random_unit(rng)).toRotationMatrix();
+  return Pose{turn * p.rotation, p.position + distance * random_unit(rng)};
+}
+
+TEST(PersistentManifold, HeldPointsFollowTheFreshClipWithinTheMotionBound) {
+  const Library& lib = Library::get();
+  Random rng(11);
+  ContactWorkspace ws;
+  int cases = 0, vertices = 0, matched = 0, refused = 0;
+  double worst_vertex = 0, worst_ratio = 0;
+  const int tries = kSanitized ? 300 : 3000;
+  for (int t = 0; t < tries; ++t) {
+    const ConvexShape& sa = lib.fine[rng.below(lib.fine.size())].shape;
+    const ConvexShape& sb = lib.fine[rng.below(lib.fine.size())].shape;
+    Pressed p;
+    if (!press(sa, sb, rng, ws, p)) continue;
+    PersistentManifold held;
+    ASSERT_TRUE(hold_manifold(p.man, p.pa, p.pb, 1, 1, held));
+    const double r = sb.bounding_radius;
+    const double size = r * std::pow(10.0, rng.uniform(-7, -3));
+    const Pose pb = moved(p.pb, rng, size, size / r);
+    // the bound for B's points, and a tolerance just below it: refused
+    const Pose rel0 = relative_pose(p.pa, p.pb), rel1 = relative_pose(p.pa, pb);
+    const double bound = (rel1.rotation - rel0.rotation).norm() * r + (rel1.position - rel0.position).norm();
+    ContactManifold out;
+    EXPECT_FALSE(update_held_manifold(held, p.pa, pb, 1, 1, 0.999 * bound, r, out));
+    EXPECT_FALSE(update_held_manifold(held, p.pa, pb, 1, 1.001, 2 * bound, r, out)) << "a grown body is held";
+    if (!update_held_manifold(held, p.pa, pb, 1, 1, 1.001 * bound, r, out)) {
+      ++refused;
+      continue;
+    }
+    ++cases;
+    ASSERT_EQ(out.count, p.man.count);
+    // every held point is where the clip's point was, carried by B (or A)
+    for (int k = 0; k < out.count; ++k) {
+      const double dd = std::abs(out.points[k].depth - p.man.points[k].depth);
+      worst_ratio = std::max(worst_ratio, dd / bound);
+      EXPECT_EQ(out.points[k].feature, p.man.points[k].feature);
+    }
+    // against a fresh clip at the moved pose: the incident vertices agree
+    const ConvexContact cc = collide(sa, p.pa, sb, pb, ws);
+    if (cc.status != ContactStatus::penetrating) continue;
+    const ContactManifold fresh = contact_manifold(sa, p.pa, sb, pb, cc, ws);
+    if (!fresh.clipped || fresh.reference_face != p.man.reference_face || fresh.incident_face != p.man.incident_face ||
+        fresh.reference_on_a != p.man.reference_on_a)
+      continue;
+    for (int k = 0; k < out.count; ++k)
+      for (int j = 0; j < fresh.count; ++j) {
+        if (fresh.points[j].feature != out.points[k].feature) continue;
+        ++matched;
+        if (!incident_vertex(out.points[k].feature)) continue;
+        ++vertices;
+        worst_vertex = std::max(worst_vertex, std::abs(fresh.points[j].depth - out.points[k].depth) / r);
+        EXPECT_LT((fresh.points[j].position - out.points[k].position).norm(), 1e-12 * r);
+      }
+  }
+  std::printf("%d held cases (%d refused at the bound), %d points matched a fresh clip's, %d incident vertices: "
+              "worst depth change / motion bound %.3f, worst vertex depth difference %.2e r\n",
+              cases, refused, matched, vertices, worst_ratio, worst_vertex);
+  EXPECT_EQ(refused, 0);
+  EXPECT_GT(cases, tries / 10);
+  EXPECT_GT(vertices, cases / 2);
+  EXPECT_LE(worst_ratio, 1 + 1e-9);
+  EXPECT_LT(worst_vertex, 1e-12);
+}
+
+}  // namespace
+}  // namespace polydem
