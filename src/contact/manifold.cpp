@@ -11,9 +11,8 @@ namespace polydem {
 
 namespace {
 
-/// Clip labels: a 16-bit label is an incident edge k (from corner k to k + 1)
-/// or a reference side i (kSideLabel | i); a corner packs (previous, next).
-constexpr std::uint32_t kSideLabel = 0x8000u;
+/// Clip labels (manifold_point.hpp, kClipSideLabel): a corner packs (previous, next).
+constexpr std::uint32_t kSideLabel = kClipSideLabel;
 std::uint32_t pack_labels(std::uint32_t prev, std::uint32_t next) { return (prev << 16) | next; }
 
 /// What a face hint tells about the faces' alignment with a direction d.

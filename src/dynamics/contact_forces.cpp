@@ -495,7 +495,7 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
         sharing = Sharing::shared;
         take_manifold(man, cc, contact_depth, cand, nc);
         if (hold_tol > 0 && nc > 0 && cand[0].feature != kSingleFeature)
-          hold_manifold(man, pa, pb, scale[a], scale[b], s.held);
+          hold_manifold(man, sa, pa, sb, pb, pa, scale[a], scale[b], s.held);
       }
     }
   } else if (ka == ShapeKind::polyhedron || kb == ShapeKind::polyhedron) {
@@ -731,7 +731,7 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
         sharing = Sharing::shared;
         take_manifold(man, cc, contact_depth, cand, nc, &ts, &all, &na);
         if (hold_tol > 0 && nc > 0 && !all && man.kept == man.count && cand[0].feature != kSingleFeature)
-          hold_manifold(man, wall_pose, pose, 1, scale[b], s.held);
+          hold_manifold(man, box, box_pose, shp, pose, wall_pose, 1, scale[b], s.held);
       }
     }
   } else if (law.law == ContactLaw::volume) {

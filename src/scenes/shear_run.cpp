@@ -218,6 +218,7 @@ nlohmann::json summary_json(const ShearTestSpec* spec, const ShearRunResult& r) 
     if (!spec->overrides.empty()) j["overrides"] = spec->overrides;
     j["library"] = spec->library_path;
     j["contact_law"] = to_string(spec->law);
+    j["persist_motion"] = spec->persist_motion;
     j["material"] = {{"density", spec->material.density}, {"kn", spec->material.kn},
                      {"kn_ks", spec->material.kn_ks}, {"friction", spec->material.friction}};
     j["box"] = {{"length", spec->box.length}, {"width", spec->box.width},
@@ -534,7 +535,7 @@ ShearRunResult merge_shear_runs(const std::vector<std::string>& dirs, const std:
   ResultFiles files;
   write_plots(r, out_dir, files);
   nlohmann::json j = summary_json(nullptr, r);
-  for (const char* k : {"scene", "library", "contact_law", "material", "box", "sample"})
+  for (const char* k : {"scene", "library", "contact_law", "persist_motion", "material", "box", "sample"})
     if (first.contains(k)) j[k] = first[k];
   j["merged_from"] = dirs;
   r.summary_path = (fs::path(out_dir) / "summary.json").string();

@@ -1,12 +1,15 @@
 // Held manifolds (persistent_manifold.hpp) against a fresh query and clip at
-// the same poses, and the held depths' gradient against finite differences.
+// the same poses.
 //
 // Poses: B (a cut particle) pressed by up to 1 % of its size into a random
-// face of A, tilted by up to 1 degree, so that the contact clips; then B moved
-// by a random rigid motion of a given size. A held incident vertex is the same
-// material point as the fresh clip's: its depth must agree to rounding. Every
-// held point's depth must follow the motion bound: a held point moves with the
-// incident body, so its depth changes by at most the bound from the clip's.
+// face of A, tilted by up to 0.8 degree, so that the contact clips; then B
+// moved by a random rigid motion of 1e-7 to 1e-3 of its size. Wherever the
+// fresh clip at the moved pose has the same faces and a point with the same
+// feature id (the same three planes), the held point must be that point: the
+// same position, depth and depth gradient to rounding, for every kind
+// (incident vertices, incident edges crossing reference sides, reference
+// corners inside the incident face). The motion bound must refuse a
+// tolerance just below the motion and a grown body.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,12 +28,11 @@ namespace {
 using testing::Library;
 using testing::random_unit;
 
-/// An incident vertex of the clip: neither of its two plane labels is a
-/// reference side (manifold.cpp packs a point's labels as (first << 16) |
-/// second, with 0x8000 marking a reference side).
-bool incident_vertex(std::uint64_t feature) {
+/// How many of a clipped point's two plane labels are reference sides
+/// (manifold_point.hpp): 0 an incident vertex, 1 a crossing, 2 a reference corner.
+int side_labels(std::uint64_t feature) {
   const std::uint32_t l = static_cast<std::uint32_t>(feature);
-  return ((l >> 16) & 0x8000u) == 0 && (l & 0x8000u) == 0;
+  return ((l >> 16) & kClipSideLabel ? 1 : 0) + (l & kClipSideLabel ? 1 : 0);
 }
 
 struct Pressed {
@@ -76,12 +78,12 @@ Pose moved(const Pose& p, Random& rng, double distance, double angle) {
   return Pose{turn * p.rotation, p.position + distance * random_unit(rng)};
 }
 
-TEST(PersistentManifold, HeldPointsFollowTheFreshClipWithinTheMotionBound) {
+TEST(PersistentManifold, HeldPointsAreTheFreshClipsWhileItsTopologyLasts) {
   const Library& lib = Library::get();
   Random rng(11);
   ContactWorkspace ws;
-  int cases = 0, vertices = 0, matched = 0, refused = 0;
-  double worst_vertex = 0, worst_ratio = 0;
+  int cases = 0, matched = 0, refused = 0, kinds[3] = {0, 0, 0};
+  double worst_position = 0, worst_depth = 0, worst_direction = 0;
   const int tries = kSanitized ? 300 : 3000;
   for (int t = 0; t < tries; ++t) {
     const ConvexShape& sa = lib.fine[rng.below(lib.fine.size())].shape;
@@ -89,11 +91,10 @@ TEST(PersistentManifold, HeldPointsFollowTheFreshClipWithinTheMotionBound) {
     Pressed p;
     if (!press(sa, sb, rng, ws, p)) continue;
     PersistentManifold held;
-    ASSERT_TRUE(hold_manifold(p.man, p.pa, p.pb, 1, 1, held));
+    ASSERT_TRUE(hold_manifold(p.man, sa, p.pa, sb, p.pb, p.pa, 1, 1, held));
     const double r = sb.bounding_radius;
     const double size = r * std::pow(10.0, rng.uniform(-7, -3));
     const Pose pb = moved(p.pb, rng, size, size / r);
-    // the bound for B's points, and a tolerance just below it: refused
     const Pose rel0 = relative_pose(p.pa, p.pb), rel1 = relative_pose(p.pa, pb);
     const double bound = (rel1.rotation - rel0.rotation).norm() * r + (rel1.position - rel0.position).norm();
     ContactManifold out;
@@ -105,13 +106,6 @@ TEST(PersistentManifold, HeldPointsFollowTheFreshClipWithinTheMotionBound) {
     }
     ++cases;
     ASSERT_EQ(out.count, p.man.count);
-    // every held point is where the clip's point was, carried by B (or A)
-    for (int k = 0; k < out.count; ++k) {
-      const double dd = std::abs(out.points[k].depth - p.man.points[k].depth);
-      worst_ratio = std::max(worst_ratio, dd / bound);
-      EXPECT_EQ(out.points[k].feature, p.man.points[k].feature);
-    }
-    // against a fresh clip at the moved pose: the incident vertices agree
     const ConvexContact cc = collide(sa, p.pa, sb, pb, ws);
     if (cc.status != ContactStatus::penetrating) continue;
     const ContactManifold fresh = contact_manifold(sa, p.pa, sb, pb, cc, ws);
@@ -122,20 +116,24 @@ TEST(PersistentManifold, HeldPointsFollowTheFreshClipWithinTheMotionBound) {
       for (int j = 0; j < fresh.count; ++j) {
         if (fresh.points[j].feature != out.points[k].feature) continue;
         ++matched;
-        if (!incident_vertex(out.points[k].feature)) continue;
-        ++vertices;
-        worst_vertex = std::max(worst_vertex, std::abs(fresh.points[j].depth - out.points[k].depth) / r);
-        EXPECT_LT((fresh.points[j].position - out.points[k].position).norm(), 1e-12 * r);
+        ++kinds[side_labels(out.points[k].feature)];
+        worst_position = std::max(worst_position, (fresh.points[j].position - out.points[k].position).norm() / r);
+        worst_depth = std::max(worst_depth, std::abs(fresh.points[j].depth - out.points[k].depth) / r);
+        worst_direction = std::max(worst_direction, (fresh.points[j].direction - out.points[k].direction).norm());
       }
+    EXPECT_LT((out.reference_normal - fresh.reference_normal).norm(), 1e-12);
   }
-  std::printf("%d held cases (%d refused at the bound), %d points matched a fresh clip's, %d incident vertices: "
-              "worst depth change / motion bound %.3f, worst vertex depth difference %.2e r\n",
-              cases, refused, matched, vertices, worst_ratio, worst_vertex);
+  std::printf("%d held cases (%d refused at the bound), %d points matched a fresh clip's (%d incident vertices, %d "
+              "crossings, %d reference corners): worst differences: position %.2e r, depth %.2e r, direction %.2e\n",
+              cases, refused, matched, kinds[0], kinds[1], kinds[2], worst_position, worst_depth, worst_direction);
   EXPECT_EQ(refused, 0);
   EXPECT_GT(cases, tries / 10);
-  EXPECT_GT(vertices, cases / 2);
-  EXPECT_LE(worst_ratio, 1 + 1e-9);
-  EXPECT_LT(worst_vertex, 1e-12);
+  EXPECT_GT(kinds[0], cases / 4);
+  EXPECT_GT(kinds[1], cases / 4);
+  EXPECT_GT(kinds[2], 10);
+  EXPECT_LT(worst_position, 1e-12);
+  EXPECT_LT(worst_depth, 1e-12);
+  EXPECT_LT(worst_direction, 1e-9);
 }
 
 }  // namespace

@@ -32,4 +32,12 @@ struct ManifoldPoint {
 };
 inline constexpr std::uint64_t kSingleFeature = ~std::uint64_t{0};
 
+/// A clipped point's feature id ends in its two plane labels, (first << 16) |
+/// second, each 16 bits: an incident edge k (the plane through the incident
+/// face's corners k and k + 1 normal to that face), or a reference side i
+/// (kClipSideLabel | i: the plane through the reference face's corners i and
+/// i + 1 normal to that face). Both edges: an incident vertex; both sides: a
+/// reference corner; one of each: an incident edge crossing a side.
+inline constexpr std::uint32_t kClipSideLabel = 0x8000u;
+
 }  // namespace polydem

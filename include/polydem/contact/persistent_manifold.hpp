@@ -1,22 +1,21 @@
 #pragma once
 // A clipped manifold held between steps, after Bullet's persistent manifold:
-// its points are kept in the incident body's frame and the reference face's
-// plane in the reference body's frame, and while the two bodies have moved
-// little relative to each other since the clip, each step's depths come from
-// the poses in O(points) instead of a narrowphase query and a new clip.
+// while the two bodies have moved little relative to each other since the
+// clip, each step's points come from the poses in O(points) instead of a
+// narrowphase query and a new clip.
 //
-// What a held point means: the material point of the incident body where the
-// clip put it, below the reference plane, which moves with the reference
-// body. Its depth d = offset - n . p is a smooth function of the two poses
-// whose gradient with respect to a rigid motion of B is the reference normal
-// at p (ManifoldPoint::direction = the reference normal, from A to B), so a
-// normal law of the held depths is an exact potential while the manifold is
-// held. The clip's own points differ from the held ones in two ways, both
-// bounded by the relative motion since the clip: a point where an incident
-// edge crosses a reference side slides along the edge (the held point stays
-// on the body), and points that would enter or leave the clip are not seen
-// until the next clip. An incident vertex inside the reference face is the
-// same point either way, to rounding.
+// What is held is the clip's topology, not its positions. Each clipped point
+// is the intersection of three planes (manifold_point.hpp): the incident
+// face's, and the two of its feature id's labels, each an incident edge's
+// plane (fixed in the incident body) or a reference side's (fixed in the
+// reference body). The held manifold keeps those planes in their bodies'
+// frames, with the reference face's plane, and intersects them again at the
+// new poses: a held point is then the point the clip would give at those poses
+// for as long as the clip's topology (its faces, the four points' features)
+// is the same, to rounding, with the same depth gradient
+// (ManifoldPoint::direction). What holding misses is a change of that
+// topology: a corner entering or leaving the reference face, another four
+// kept, other faces. The tolerance bounds how late such a change is seen.
 //
 // The motion bound: a point of B within `reach_b` of B's centre has moved
 // relative to A by at most ||R_rel - R_rel,0||_F reach_b + |x_rel - x_rel,0|
@@ -25,6 +24,7 @@
 #include <cstdint>
 
 #include "polydem/contact/manifold.hpp"
+#include "polydem/geometry/convex_shape.hpp"
 #include "polydem/geometry/pose.hpp"
 
 namespace polydem {
@@ -33,32 +33,40 @@ struct PersistentManifold {
   static constexpr int kMaxPoints = ContactManifold::kMaxPoints;
   Mat3 rel_rotation = Mat3::Identity();  ///< B's rotation in A's frame at the clip
   Vec3 rel_position = Vec3::Zero();      ///< B's centre in A's frame at the clip [m]
-  Vec3 plane_normal = Vec3::UnitZ();     ///< reference face's outward unit normal, reference body's frame
-  double plane_offset = 0;               ///< plane_normal . x of the reference face, reference body's frame [m]
-  Vec3 local[kMaxPoints];                ///< the points, incident body's frame [m]
+  Plane reference;                       ///< the reference face, reference body's frame (outward unit normal)
+  Plane incident;                        ///< the incident face, incident body's frame
+  /// Each point's two label planes, each in its own body's frame.
+  Plane first[kMaxPoints], second[kMaxPoints];
   std::uint64_t feature[kMaxPoints] = {};
   double scale_a = 0, scale_b = 0;       ///< the bodies' scales at the clip (a grown body is clipped again)
   std::uint32_t reference_face = 0, incident_face = 0;
+  /// Bit k: point k's first plane is on the incident body; bit 4 + k: its second.
+  std::uint8_t on_incident = 0;
   std::uint8_t count = 0;                ///< 0: nothing held
   bool reference_on_a = true;
 
   void clear() { count = 0; }
 };
 
-/// Holds the clipped manifold `m` of the bodies at poses pa, pb (the ones
-/// contact_manifold() was given) with their scales: its ContactManifold::points.
-/// An unclipped manifold or one without points clears `held`; returns whether
+/// Holds the clipped manifold `m` that contact_manifold() gave for shapes a,
+/// b at poses pa, pb (its ContactManifold::points), with the bodies' scales.
+/// A's planes are kept in `frame_a`, the frame they move with (pa for a body;
+/// a wall's own frame for the box solid cut around a body). The held points
+/// are checked against the clip's (position and depth within 1e-9 of the
+/// shapes' size); an unclipped manifold, one without points or one whose
+/// points the planes do not give back clears `held`. Returns whether
 /// something is held.
-bool hold_manifold(const ContactManifold& m, const Pose& pa, const Pose& pb, double scale_a, double scale_b,
-                   PersistentManifold& held);
+bool hold_manifold(const ContactManifold& m, const ConvexShape& a, const Pose& pa, const ConvexShape& b,
+                   const Pose& pb, const Pose& frame_a, double scale_a, double scale_b, PersistentManifold& held);
 
-/// The held manifold at poses pa, pb: true, with `out` filled (count, each
-/// point's world position, depth [m, > 0 penetrating] and direction, the
-/// reference normal, clipped, faces, feature ids; kept = count), when the
-/// scales are those of the clip and the motion bound above is within
-/// `tolerance` [m] for points within `reach_b` [m] of B's centre. False
-/// (and `out` untouched) otherwise: the caller clips again.
-bool update_held_manifold(const PersistentManifold& held, const Pose& pa, const Pose& pb, double scale_a,
+/// The held manifold with A's frame at `frame_a` and B at pb: true, with
+/// `out` filled (count, each point's world position, depth [m, > 0
+/// penetrating], direction and feature id, the reference normal, clipped,
+/// faces; kept = count), when the scales are those of the clip and the
+/// motion bound above is within `tolerance` [m] for B's points within
+/// `reach_b` [m] of its centre. False (and `out` untouched) otherwise: the
+/// caller clips again.
+bool update_held_manifold(const PersistentManifold& held, const Pose& frame_a, const Pose& pb, double scale_a,
                           double scale_b, double tolerance, double reach_b, ContactManifold& out);
 
 }  // namespace polydem
