@@ -178,11 +178,11 @@ Packing& packing(bool spheres, ContactLaw law) {
   return cache.emplace(key, std::move(p)).first->second;
 }
 
-/// The held-manifold variant's ManifoldSettings::persist_motion
+/// The held-manifold variant's ManifoldSettings::hold_fraction
 /// (POLYDEM_BENCH_PERSIST; default the scenes' default).
 double bench_persist() {
   const char* e = std::getenv("POLYDEM_BENCH_PERSIST");
-  return e ? std::atof(e) : 1e-4;
+  return e ? std::atof(e) : 0.1;
 }
 
 void run(benchmark::State& state, bool spheres, ContactLaw law, int threads = 2, double persist = 0) {
@@ -194,10 +194,10 @@ void run(benchmark::State& state, bool spheres, ContactLaw law, int threads = 2,
     return;
   }
   World& w = *pk->world;
-  if (w.settings().threads != threads || w.settings().manifold.persist_motion != persist) {
+  if (w.settings().threads != threads || w.settings().manifold.hold_fraction != persist) {
     WorldSettings s = w.settings();
     s.threads = threads;
-    s.manifold.persist_motion = persist;
+    s.manifold.hold_fraction = persist;
     w.set_settings(s);
   }
   w.reset_profile();

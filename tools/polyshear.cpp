@@ -44,6 +44,8 @@ void print_result(const ShearRunResult& r) {
                 r.mohr_coulomb_force_balance.r2);
   }
   for (const std::string& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
+  if (r.cpu_s > 0)
+    std::printf("  time: %.0f s wall, %.0f s CPU, peak memory %.0f MB\n", r.wall_s, r.cpu_s, r.peak_rss_mb);
   std::printf("  summary: %s\n", r.summary_path.c_str());
 }
 

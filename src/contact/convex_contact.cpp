@@ -17,15 +17,19 @@ struct Penetration {
   double depth;
 };
 
-// Re-evaluates the cached feature pair at the current poses and certifies it
-// (see convex_contact.hpp). Returns false when the certificate fails.
-bool certify(const MinkowskiPair& pair, ContactCache& c, double tol, Penetration& out) {
+// The cached feature pair's facet at the current poses: its normal n and
+// depth d (A's frame), the witness points and the facet's polygon. With
+// `resupport`, the vertex of a face feature follows the support (hill
+// climbing from the cached one, stored back) and an edge pair must still
+// support both bodies (within tol); without, the cached vertex and edges are
+// taken as they are (feature_contact()). False: no such facet.
+bool feature_facet(const MinkowskiPair& pair, ContactCache& c, bool resupport, double tol, Penetration& out,
+                   Vec3* poly, int& count) {
   const ConvexShape& A = *pair.shape_a;
   const ConvexShape& B = *pair.shape_b;
   const Mat3& R = pair.b_in_a.rotation;
   const Vec3& t = pair.b_in_a.position;
-  Vec3 poly[kMaxFacetVertices];
-  int count = 0;
+  count = 0;
   Vec3 n;
   double d;
   switch (c.feature) {
@@ -35,7 +39,8 @@ bool certify(const MinkowskiPair& pair, ContactCache& c, double tol, Penetration
       const auto fv = A.face(f);
       if (fv.size() > kMaxFacetVertices) return false;
       n = A.face_planes[f].normal;
-      const std::uint32_t vb = B.support(-(R.transpose() * n), c.feature_index[1]);
+      if (c.feature_index[1] >= B.vertex_count()) return false;
+      const std::uint32_t vb = resupport ? B.support(-(R.transpose() * n), c.feature_index[1]) : c.feature_index[1];
       c.feature_index[1] = vb;
       const Vec3 b = R * B.vertices[vb] + t;
       d = A.face_planes[f].offset - n.dot(b);
@@ -51,7 +56,8 @@ bool certify(const MinkowskiPair& pair, ContactCache& c, double tol, Penetration
       if (fv.size() > kMaxFacetVertices) return false;
       const Vec3 ng = R * B.face_planes[g].normal;
       n = -ng;
-      const std::uint32_t va = A.support(n, c.feature_index[1]);
+      if (c.feature_index[1] >= A.vertex_count()) return false;
+      const std::uint32_t va = resupport ? A.support(n, c.feature_index[1]) : c.feature_index[1];
       c.feature_index[1] = va;
       const Vec3& a = A.vertices[va];
       d = n.dot(a) + B.face_planes[g].offset + ng.dot(t);
@@ -73,10 +79,12 @@ bool certify(const MinkowskiPair& pair, ContactCache& c, double tol, Penetration
       if (n.dot(c.direction) < 0) n = -n;
       // Both edges must still be supporting: nothing of A beyond a0 along n,
       // nothing of B beyond b0 along -n.
-      const std::uint32_t sa = A.support(n, c.feature_index[0]);
-      if (n.dot(A.vertices[sa]) > n.dot(a0) + tol) return false;
-      const std::uint32_t sb = B.support(-(R.transpose() * n), c.feature_index[2]);
-      if (n.dot(R * B.vertices[sb] + t) < n.dot(b0) - tol) return false;
+      if (resupport) {
+        const std::uint32_t sa = A.support(n, c.feature_index[0]);
+        if (n.dot(A.vertices[sa]) > n.dot(a0) + tol) return false;
+        const std::uint32_t sb = B.support(-(R.transpose() * n), c.feature_index[2]);
+        if (n.dot(R * B.vertices[sb] + t) < n.dot(b0) - tol) return false;
+      }
       d = n.dot(a0 - b0);
       poly[0] = a0 - b0, poly[1] = a1 - b0, poly[2] = a1 - b1, poly[3] = a0 - b1;
       count = 4;
@@ -92,6 +100,19 @@ bool certify(const MinkowskiPair& pair, ContactCache& c, double tol, Penetration
     }
     default: return false;
   }
+  out.n = n;
+  out.depth = d;
+  return true;
+}
+
+// Re-evaluates the cached feature pair at the current poses and certifies it
+// (see convex_contact.hpp). Returns false when the certificate fails.
+bool certify(const MinkowskiPair& pair, ContactCache& c, double tol, Penetration& out) {
+  Vec3 poly[kMaxFacetVertices];
+  int count = 0;
+  if (!feature_facet(pair, c, true, tol, out, poly, count)) return false;
+  const Vec3 n = out.n;
+  const double d = out.depth;
   if (!(d > tol)) return false;  // shallow or separated: let GJK decide
   // Lower bound: the pyramid over the facet polygon with the far support point
   // as apex lies inside A - B; its side planes must not come closer than d.
@@ -108,8 +129,6 @@ bool certify(const MinkowskiPair& pair, ContactCache& c, double tol, Penetration
     if (!(ul > 0)) return false;
     if (u.dot(p) < (d - tol) * ul) return false;
   }
-  out.n = n;
-  out.depth = d;
   return true;
 }
 
@@ -207,6 +226,26 @@ ConvexContact run(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b
 ConvexContact collide(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
                       ContactCache& cache, ContactWorkspace& ws, const NarrowphaseSettings& settings) {
   return run(a, pose_a, b, pose_b, cache, ws.epa, settings);
+}
+
+bool feature_contact(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
+                     const ContactCache& cache, ConvexContact& out) {
+  if (cache.state != CacheState::overlapping || cache.feature == ContactFeature::none || !cache.fits(a, b))
+    return false;
+  const MinkowskiPair pair(a, pose_a, b, pose_b);
+  ContactCache c = cache;
+  Penetration p;
+  Vec3 poly[kMaxFacetVertices];
+  int count = 0;
+  if (!feature_facet(pair, c, false, 0, p, poly, count)) return false;
+  out = ConvexContact{};
+  out.status = ContactStatus::penetrating;
+  out.distance = -p.depth;
+  out.normal = pose_a.rotation * p.n;
+  out.point_a = pose_a.to_world(p.pa);
+  out.point_b = pose_a.to_world(p.pb);
+  out.from_cache = true;
+  return true;
 }
 
 ConvexContact collide(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,

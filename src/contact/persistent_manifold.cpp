@@ -61,16 +61,48 @@ bool held_point(const PersistentManifold& h, int k, const Pose& ref, const Pose&
   return true;
 }
 
+/// Within the motion bound since the hold (persistent_manifold.hpp), at the hold's scales.
+bool within_bound(const PersistentManifold& held, const Pose& frame_a, const Pose& pb, double scale_a, double scale_b,
+                  double reach_b) {
+  if (held.count == 0 || scale_a != held.scale_a || scale_b != held.scale_b) return false;
+  const Mat3 at = frame_a.rotation.transpose();
+  const Mat3 rr = at * pb.rotation;
+  const Vec3 xr = at * (pb.position - frame_a.position);
+  const double motion = (rr - held.rel_rotation).norm() * reach_b + (xr - held.rel_position).norm();
+  return motion <= held.tolerance;
+}
+
+void hold_reference(const Pose& frame_a, const Pose& pb, double scale_a, double scale_b, double tolerance,
+                    PersistentManifold& held) {
+  held.tolerance = tolerance;
+  const Pose rel = relative_pose(frame_a, pb);
+  held.rel_rotation = rel.rotation;
+  held.rel_position = rel.position;
+  held.scale_a = scale_a, held.scale_b = scale_b;
+}
+
 }  // namespace
 
+void hold_single(const Pose& frame_a, const Pose& pb, double scale_a, double scale_b, double tolerance,
+                 PersistentManifold& held) {
+  held.clear();
+  hold_reference(frame_a, pb, scale_a, scale_b, tolerance, held);
+  held.single = true;
+  held.count = 1;
+}
+
+bool single_held_within(const PersistentManifold& held, const Pose& frame_a, const Pose& pb, double scale_a,
+                        double scale_b, double reach_b) {
+  return held.single && within_bound(held, frame_a, pb, scale_a, scale_b, reach_b);
+}
+
 bool hold_manifold(const ContactManifold& m, const ConvexShape& a, const Pose& pa, const ConvexShape& b,
-                   const Pose& pb, const Pose& frame_a, double scale_a, double scale_b, PersistentManifold& held) {
+                   const Pose& pb, const Pose& frame_a, double scale_a, double scale_b, double tolerance,
+                   PersistentManifold& held) {
   held.clear();
   if (!m.clipped || m.count <= 0) return false;
   const ConvexShape& ref = m.reference_on_a ? a : b;
   const ConvexShape& inc = m.reference_on_a ? b : a;
-  const Pose& ref_pose = m.reference_on_a ? pa : pb;
-  const Pose& inc_pose = m.reference_on_a ? pb : pa;
   // A's planes move with frame_a (B's with pb): from the shape's pose to world to that frame
   auto kept = [&](const Plane& p, bool on_a) {
     return on_a ? to_frame(to_world(p, pa), frame_a) : p;
@@ -107,22 +139,13 @@ bool hold_manifold(const ContactManifold& m, const ConvexShape& a, const Pose& p
       return false;
     }
   }
-  (void)ref_pose, (void)inc_pose;
-  const Pose rel = relative_pose(frame_a, pb);
-  held.rel_rotation = rel.rotation;
-  held.rel_position = rel.position;
-  held.scale_a = scale_a, held.scale_b = scale_b;
+  hold_reference(frame_a, pb, scale_a, scale_b, tolerance, held);
   return true;
 }
 
 bool update_held_manifold(const PersistentManifold& held, const Pose& frame_a, const Pose& pb, double scale_a,
-                          double scale_b, double tolerance, double reach_b, ContactManifold& out) {
-  if (held.count == 0 || scale_a != held.scale_a || scale_b != held.scale_b) return false;
-  const Mat3 at = frame_a.rotation.transpose();
-  const Mat3 rr = at * pb.rotation;
-  const Vec3 xr = at * (pb.position - frame_a.position);
-  const double motion = (rr - held.rel_rotation).norm() * reach_b + (xr - held.rel_position).norm();
-  if (!(motion <= tolerance)) return false;
+                          double scale_b, double reach_b, ContactManifold& out) {
+  if (held.single || !within_bound(held, frame_a, pb, scale_a, scale_b, reach_b)) return false;
   const Pose& ref = held.reference_on_a ? frame_a : pb;
   const Pose& inc = held.reference_on_a ? pb : frame_a;
   const Plane rw = to_world(held.reference, ref);

@@ -386,12 +386,12 @@ void take_manifold(const ContactManifold& man, const ConvexContact& cc, double d
 
 /// The slot's held manifold at poses pa, pb (persistent_manifold.hpp) as the
 /// law's candidates, its points with positive depth; false (nothing taken)
-/// when nothing is held, the motion since the clip exceeds `tolerance` [m] or
-/// no point is below the reference face: then the caller queries and clips.
-bool take_held(PairSlot& s, const Pose& pa, const Pose& pb, double scale_a, double scale_b, double tolerance,
-               double reach_b, Candidate* cand, int& nc, double& depth) {
+/// when no clip is held, the motion since it exceeds its tolerance or no
+/// point is below the reference face: then the caller queries and clips.
+bool take_held(PairSlot& s, const Pose& pa, const Pose& pb, double scale_a, double scale_b, double reach_b,
+               Candidate* cand, int& nc, double& depth) {
   ContactManifold man;
-  if (!(tolerance > 0) || !update_held_manifold(s.held, pa, pb, scale_a, scale_b, tolerance, reach_b, man)) return false;
+  if (!update_held_manifold(s.held, pa, pb, scale_a, scale_b, reach_b, man)) return false;
   for (int i = 0; i < man.count; ++i) {
     const ManifoldPoint& mp = man.points[i];
     if (mp.depth > 0) {
@@ -464,9 +464,18 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
     const Pose pa{rot[a], x[a]}, pb{rot[b], x[b]};
     // A held manifold (persistent_manifold.hpp) while the bodies have barely
     // moved since its clip: no query, no clip.
-    const double hold_tol = settings.manifold.persist_motion * std::min(radius[a], radius[b]);
-    const bool held = law.law == ContactLaw::manifold &&
-                      take_held(s, pa, pb, scale[a], scale[b], hold_tol, radius[b], cand, nc, contact_depth);
+    const double hold = settings.manifold.hold_fraction;  // of the depth at the query
+    bool held = law.law == ContactLaw::manifold && hold > 0 &&
+                take_held(s, pa, pb, scale[a], scale[b], radius[b], cand, nc, contact_depth);
+    // a held single point: the cached feature's depth, without the certificate
+    ConvexContact fc;
+    if (!held && law.law == ContactLaw::manifold && hold > 0 &&
+        single_held_within(s.held, pa, pb, scale[a], scale[b], radius[b]) &&
+        feature_contact(sa, pa, sb, pb, s.cache, fc) && fc.distance < 0) {
+      contact_depth = -fc.distance;
+      cand[nc++] = {0.5 * (fc.point_a + fc.point_b), fc.normal, fc.normal, contact_depth, 0, 1, kSingleFeature};
+      held = s.from_hold = true;
+    }
     if (held) sharing = Sharing::shared;
     const ConvexContact cc = held ? ConvexContact{} : collide(sa, pa, sb, pb, s.cache, ts.contact, settings.narrowphase);
     if (!held) s.queried = true, s.from_cache = cc.from_cache, s.held.clear();
@@ -494,8 +503,10 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
         const ContactManifold man = contact_manifold(sa, pa, sb, pb, cc, s.cache, ts.contact, settings.manifold);
         sharing = Sharing::shared;
         take_manifold(man, cc, contact_depth, cand, nc);
-        if (hold_tol > 0 && nc > 0 && cand[0].feature != kSingleFeature)
-          hold_manifold(man, sa, pa, sb, pb, pa, scale[a], scale[b], s.held);
+        if (hold > 0 && nc > 0 && cand[0].feature != kSingleFeature)
+          hold_manifold(man, sa, pa, sb, pb, pa, scale[a], scale[b], hold * contact_depth, s.held);
+        else if (hold > 0 && nc == 1 && cc.from_cache)  // its feature certified this step
+          hold_single(pa, pb, scale[a], scale[b], hold * contact_depth, s.held);
       }
     }
   } else if (ka == ShapeKind::polyhedron || kb == ShapeKind::polyhedron) {
@@ -702,9 +713,9 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
     // which move with the body, are out of its reach). Held only while the
     // clip's four points are all its points (no separate energy points).
     const Pose wall_pose{wall_rot, w.centre};
-    const double hold_tol = settings.manifold.persist_motion * radius[b];
-    const bool held = law.law == ContactLaw::manifold &&
-                      take_held(s, wall_pose, pose, 1, scale[b], hold_tol, radius[b], cand, nc, contact_depth);
+    const double hold = settings.manifold.hold_fraction;  // of the depth at the query
+    const bool held = law.law == ContactLaw::manifold && hold > 0 &&
+                      take_held(s, wall_pose, pose, 1, scale[b], radius[b], cand, nc, contact_depth);
     if (held) sharing = Sharing::shared;
     const ConvexContact cc = held ? ConvexContact{} : collide(box, box_pose, shp, pose, s.cache, ts.contact, settings.narrowphase);
     if (!held) s.queried = true, s.from_cache = cc.from_cache, s.held.clear();
@@ -730,8 +741,8 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
         const ContactManifold man = contact_manifold(box, box_pose, shp, pose, cc, s.cache, ts.contact, settings.manifold);
         sharing = Sharing::shared;
         take_manifold(man, cc, contact_depth, cand, nc, &ts, &all, &na);
-        if (hold_tol > 0 && nc > 0 && !all && man.kept == man.count && cand[0].feature != kSingleFeature)
-          hold_manifold(man, box, box_pose, shp, pose, wall_pose, 1, scale[b], s.held);
+        if (hold > 0 && nc > 0 && !all && man.kept == man.count && cand[0].feature != kSingleFeature)
+          hold_manifold(man, box, box_pose, shp, pose, wall_pose, 1, scale[b], hold * contact_depth, s.held);
       }
     }
   } else if (law.law == ContactLaw::volume) {

@@ -53,7 +53,7 @@ struct PairSlot {
   Vec3 normal = Vec3::UnitZ();  ///< from a to b (walls: from the body into the wall)
   Vec3 couple = Vec3::Zero();      ///< volume law: pure couple on b (included in torque_b; a gets -couple)
   ContactCache cache;
-  PersistentManifold held;  ///< the last clip, while ManifoldSettings::persist_motion allows
+  PersistentManifold held;  ///< the last clip, while ManifoldSettings::hold_fraction allows
   PointState points[kMaxPoints];
   PointResult result[kMaxPoints];
 };

@@ -172,7 +172,7 @@ ShearTestSpec read_shear_test_spec(const std::string& path, const std::vector<st
     s.material.friction = r.number(*m, "material.", "friction", s.material.friction, 0, 10);
   }
   if (const toml::table* c = r.table(root, "contact", false)) {
-    r.check_keys(*c, "contact.", {"law", "gravity", "volume_calibration", "persist_motion"});
+    r.check_keys(*c, "contact.", {"law", "gravity", "volume_calibration", "hold_fraction"});
     if (const toml::node* n = c->get("volume_calibration")) {
       const auto v = n->value<std::string>();
       if (!v) r.fail("contact.volume_calibration", "expected a string: " + enum_choices(kVolumeCalibrationNames));
@@ -192,7 +192,7 @@ ShearTestSpec read_shear_test_spec(const std::string& path, const std::vector<st
       }
     }
     s.gravity = r.number(*c, "contact.", "gravity", s.gravity, 0, 1e3);
-    s.persist_motion = r.number(*c, "contact.", "persist_motion", s.persist_motion, 0, 0.1);
+    s.hold_fraction = r.number(*c, "contact.", "hold_fraction", s.hold_fraction, 0, 1);
   }
   if (const toml::table* t = r.table(root, "test", false)) {
     r.check_keys(*t, "test.", {"normal_stress_kpa", "shear_rate", "target_inertial_number", "max_shear_displacement",

@@ -15,6 +15,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <sys/resource.h>
 
 #include "polydem/io/atomic_file.hpp"
 #include "polydem/io/library.hpp"
@@ -218,7 +219,7 @@ nlohmann::json summary_json(const ShearTestSpec* spec, const ShearRunResult& r) 
     if (!spec->overrides.empty()) j["overrides"] = spec->overrides;
     j["library"] = spec->library_path;
     j["contact_law"] = to_string(spec->law);
-    j["persist_motion"] = spec->persist_motion;
+    j["hold_fraction"] = spec->hold_fraction;
     j["material"] = {{"density", spec->material.density}, {"kn", spec->material.kn},
                      {"kn_ks", spec->material.kn_ks}, {"friction", spec->material.friction}};
     j["box"] = {{"length", spec->box.length}, {"width", spec->box.width},
@@ -254,6 +255,7 @@ nlohmann::json summary_json(const ShearTestSpec* spec, const ShearRunResult& r) 
   }
   j["warnings"] = r.warnings;
   j["wall_s"] = r.wall_s;
+  if (r.cpu_s > 0) j["cpu_s"] = r.cpu_s, j["peak_rss_mb"] = r.peak_rss_mb;
   return j;
 }
 
@@ -488,6 +490,15 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
             "(docs/dynamics.md, \"Contacts\", says where it comes from for each law)";
       r.warnings.push_back(os.str());
     }
+    if (t.failure.empty() && t.nominal.peak_shear_displacement_m > (1 - spec.residual_fraction) * spec.max_shear_displacement) {
+      std::ostringstream os;
+      os << t.normal_stress_kpa << " kPa: the peak window is in the last " << 100 * spec.residual_fraction
+         << " % of the shear (at " << 1e3 * t.nominal.peak_shear_displacement_m << " mm of "
+         << 1e3 * spec.max_shear_displacement
+         << " mm): the curve still rises or is level, so its peak is where the test stopped "
+            "(test.max_shear_displacement shears further)";
+      r.warnings.push_back(os.str());
+    }
     if (t.inertial_number > 1e-3) {
       std::ostringstream os;
       os << t.normal_stress_kpa << " kPa: inertial number " << t.inertial_number
@@ -501,6 +512,13 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
   sample.world = World();
   r.sample_info = std::move(sample);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  {
+    rusage ru{};
+    if (getrusage(RUSAGE_SELF, &ru) == 0) {
+      r.cpu_s = ru.ru_utime.tv_sec + 1e-6 * ru.ru_utime.tv_usec + ru.ru_stime.tv_sec + 1e-6 * ru.ru_stime.tv_usec;
+      r.peak_rss_mb = ru.ru_maxrss / 1024.0;  // Linux: kilobytes
+    }
+  }
   write_summary(&spec, r, opt.out_dir, files);
   files.commit();
   dir.complete();  // the study is complete: its summary replaces the checkpoints
@@ -535,7 +553,7 @@ ShearRunResult merge_shear_runs(const std::vector<std::string>& dirs, const std:
   ResultFiles files;
   write_plots(r, out_dir, files);
   nlohmann::json j = summary_json(nullptr, r);
-  for (const char* k : {"scene", "library", "contact_law", "persist_motion", "material", "box", "sample"})
+  for (const char* k : {"scene", "library", "contact_law", "hold_fraction", "material", "box", "sample"})
     if (first.contains(k)) j[k] = first[k];
   j["merged_from"] = dirs;
   r.summary_path = (fs::path(out_dir) / "summary.json").string();

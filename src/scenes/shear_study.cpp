@@ -85,7 +85,7 @@ WorldSettings stage_settings(const ShearTestSpec& spec, const StageDamping& damp
   ws.safety = spec.dt_safety;
   ws.dt = dt;
   ws.threads = spec.threads;
-  ws.manifold.persist_motion = spec.persist_motion;
+  ws.manifold.hold_fraction = spec.hold_fraction;
   return ws;
 }
 

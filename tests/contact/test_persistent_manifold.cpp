@@ -91,16 +91,19 @@ TEST(PersistentManifold, HeldPointsAreTheFreshClipsWhileItsTopologyLasts) {
     Pressed p;
     if (!press(sa, sb, rng, ws, p)) continue;
     PersistentManifold held;
-    ASSERT_TRUE(hold_manifold(p.man, sa, p.pa, sb, p.pb, p.pa, 1, 1, held));
+    ASSERT_TRUE(hold_manifold(p.man, sa, p.pa, sb, p.pb, p.pa, 1, 1, 1.0, held));
     const double r = sb.bounding_radius;
     const double size = r * std::pow(10.0, rng.uniform(-7, -3));
     const Pose pb = moved(p.pb, rng, size, size / r);
     const Pose rel0 = relative_pose(p.pa, p.pb), rel1 = relative_pose(p.pa, pb);
     const double bound = (rel1.rotation - rel0.rotation).norm() * r + (rel1.position - rel0.position).norm();
     ContactManifold out;
-    EXPECT_FALSE(update_held_manifold(held, p.pa, pb, 1, 1, 0.999 * bound, r, out));
-    EXPECT_FALSE(update_held_manifold(held, p.pa, pb, 1, 1.001, 2 * bound, r, out)) << "a grown body is held";
-    if (!update_held_manifold(held, p.pa, pb, 1, 1, 1.001 * bound, r, out)) {
+    held.tolerance = 0.999 * bound;
+    EXPECT_FALSE(update_held_manifold(held, p.pa, pb, 1, 1, r, out));
+    held.tolerance = 2 * bound;
+    EXPECT_FALSE(update_held_manifold(held, p.pa, pb, 1, 1.001, r, out)) << "a grown body is held";
+    held.tolerance = 1.001 * bound;
+    if (!update_held_manifold(held, p.pa, pb, 1, 1, r, out)) {
       ++refused;
       continue;
     }
@@ -134,6 +137,61 @@ TEST(PersistentManifold, HeldPointsAreTheFreshClipsWhileItsTopologyLasts) {
   EXPECT_LT(worst_position, 1e-12);
   EXPECT_LT(worst_depth, 1e-12);
   EXPECT_LT(worst_direction, 1e-9);
+}
+
+// A held single point (feature_contact()) against collide() with the same
+// cache: random overlapping pairs of cut spheres, their cache certified, then
+// B moved by 1e-7 to 1e-3 of its size. Wherever collide() certifies the same
+// feature with the same vertex, the two answers are the same to rounding; the
+// depth's gradient is the normal (finite differences of a translation of B).
+TEST(PersistentManifold, HeldSinglePointIsTheCertifiedFeaturesAnswer) {
+  const Library& lib = Library::get();
+  Random rng(12);
+  ContactWorkspace ws;
+  int cases = 0, same = 0;
+  double worst_depth = 0, worst_normal = 0, worst_point = 0, worst_gradient = 0;
+  const int tries = kSanitized ? 300 : 3000;
+  for (int t = 0; t < tries; ++t) {
+    const ConvexShape& sa = lib.fine[rng.below(lib.fine.size())].shape;
+    const ConvexShape& sb = lib.fine[rng.below(lib.fine.size())].shape;
+    Pose pa, pb;
+    testing::place(sa, sb, rng, rng.uniform(1e-4, 1e-2) * sb.bounding_radius, pa, pb);
+    ContactCache cache;
+    collide(sa, pa, sb, pb, cache, ws);
+    const ConvexContact c1 = collide(sa, pa, sb, pb, cache, ws);
+    if (!c1.from_cache) continue;
+    ++cases;
+    const double r = sb.bounding_radius;
+    const double size = r * std::pow(10.0, rng.uniform(-7, -3));
+    const Pose pm = moved(pb, rng, size, size / r);
+    ConvexContact held;
+    ASSERT_TRUE(feature_contact(sa, pa, sb, pm, cache, held));
+    // the depth's gradient: moving B by e along u changes the depth by -e normal . u
+    const Vec3 u = random_unit(rng);
+    const double e = 1e-9 * r;
+    ConvexContact h2;
+    ASSERT_TRUE(feature_contact(sa, pa, sb, Pose{pm.rotation, pm.position + e * u}, cache, h2));
+    worst_gradient = std::max(worst_gradient, std::abs((-h2.distance + held.distance) / e + held.normal.dot(u)));
+    ContactCache c = cache;
+    const ConvexContact fresh = collide(sa, pa, sb, pm, c, ws);
+    if (!fresh.from_cache || c.feature_index[0] != cache.feature_index[0] ||
+        c.feature_index[1] != cache.feature_index[1] || c.feature_index[2] != cache.feature_index[2] ||
+        c.feature_index[3] != cache.feature_index[3])
+      continue;
+    ++same;
+    worst_depth = std::max(worst_depth, std::abs(fresh.distance - held.distance) / r);
+    worst_normal = std::max(worst_normal, (fresh.normal - held.normal).norm());
+    worst_point = std::max(worst_point, ((fresh.point_a + fresh.point_b) - (held.point_a + held.point_b)).norm() / r);
+  }
+  std::printf("%d certified pairs, %d with the same feature after the motion: worst differences: depth %.2e r, "
+              "normal %.2e, mid point %.2e r; depth gradient against the normal %.2e\n",
+              cases, same, worst_depth, worst_normal, worst_point, worst_gradient);
+  EXPECT_GT(cases, tries / 20);  // placements whose second query certified the first's feature
+  EXPECT_GT(same, cases / 2);
+  EXPECT_LT(worst_depth, 1e-12);
+  EXPECT_LT(worst_normal, 1e-12);
+  EXPECT_LT(worst_point, 1e-12);
+  EXPECT_LT(worst_gradient, 1e-5);
 }
 
 }  // namespace

@@ -82,7 +82,7 @@ struct LoopResult {
 
 LoopResult run_loop(ContactLaw law, const Loop& l, int n, double persist = 0) {
   WorldSettings s = elastic_settings(law);
-  s.manifold.persist_motion = persist;
+  s.manifold.hold_fraction = persist;
   World w(s);
   const double a = 0.005;
   const auto shp = w.add_shape(test::box_shape(a, a, a));
@@ -198,14 +198,14 @@ TEST_P(LoopWork, NormalForceIsTheGradientOfTheLawsEnergy) {
 INSTANTIATE_TEST_SUITE_P(Laws, LoopWork, ::testing::Values(ContactLaw::point, ContactLaw::manifold, ContactLaw::volume),
                          [](const auto& info) { return to_string(info.param); });
 
-// A held manifold (ManifoldSettings::persist_motion) is the exact gradient of
+// A held manifold (ManifoldSettings::hold_fraction) is the exact gradient of
 // its energy: the same loops with a tolerance the whole loop stays within,
 // so the first pose's clip is held all the way round.
 TEST(LoopWork, HeldManifoldIsTheGradientOfItsEnergy) {
   for (const Case& c : cases()) {
     if (c.manifold_points < 2) continue;  // a single point is never held
     const int n = 400;
-    const LoopResult r = run_loop(ContactLaw::manifold, c.loop, n, 0.5);
+    const LoopResult r = run_loop(ContactLaw::manifold, c.loop, n, 100);
     std::printf("held %-16s points %zu, %llu held evaluations: loop work %.3e J, mean energy %.3e J (ratio %.2e); "
                 "quarter loop: work %.6e J, energy drop %.6e J\n",
                 c.name, r.points, static_cast<unsigned long long>(r.held), r.loop_work, r.energy_mean,
@@ -231,7 +231,7 @@ TEST(LoopWork, HeldManifoldIsTheGradientOfItsEnergy) {
 // the way round, and its forces do no net work.
 TEST(LoopWork, HeldManifoldOnAWallIsTheGradientOfItsEnergy) {
   WorldSettings s = elastic_settings(ContactLaw::manifold);
-  s.manifold.persist_motion = 0.5;
+  s.manifold.hold_fraction = 100;  // of the 0.1 mm depth: the loop's motion
   World w(s);
   const double a = 0.005, d0 = 1e-4;
   const auto shp = w.add_shape(test::box_shape(a, a, a));

@@ -15,7 +15,7 @@ namespace {
 // the floor of a box of five walls, random orientations, under gravity.
 World falling_box(int n, int threads, ContactLaw law, std::uint64_t seed = 7, double persist = 0) {
   WorldSettings s;
-  s.manifold.persist_motion = persist;
+  s.manifold.hold_fraction = persist;
   s.laws.law = law;
   s.laws.material.kn = 1e5;
   s.laws.restitution = 0.5;
@@ -76,11 +76,11 @@ TEST(Determinism, BitwiseSameForSameInputAndAcrossThreadCounts) {
   EXPECT_TRUE(same_state(a, c)) << "the reduction order does not depend on the thread count";
 }
 
-// Held manifolds (ManifoldSettings::persist_motion) change nothing of that:
+// Held manifolds (ManifoldSettings::hold_fraction) change nothing of that:
 // each slot's hold is its own state, decided from its own bodies' poses.
 TEST(Determinism, HeldManifoldsBitwiseAcrossThreadCountsAndThroughSaveRestore) {
-  World a = falling_box(32, 2, ContactLaw::manifold, 7, 1e-3);
-  World c = falling_box(32, 1, ContactLaw::manifold, 7, 1e-3);
+  World a = falling_box(32, 2, ContactLaw::manifold, 7, 0.05);
+  World c = falling_box(32, 1, ContactLaw::manifold, 7, 0.05);
   std::int64_t steps = 0;
   while (a.contact_count() <= 8 && steps < 200000) a.step(100), steps += 100;
   ASSERT_GT(a.contact_count(), 8u);

@@ -60,6 +60,19 @@ struct ConvexContact {
 ConvexContact collide(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
                       ContactCache& cache, ContactWorkspace& ws, const NarrowphaseSettings& settings = {});
 
+/// The penetration of the feature pair that `cache` holds (a face of one body
+/// and the vertex of the other it was certified with, or two edges; see
+/// ContactCache) at these poses, without the support search or the
+/// certificate of collide(): the depth along that facet's normal, the normal
+/// and the witness points, as collide() gives them while the same feature
+/// and vertex stay certified. Its depth is a smooth function of the poses
+/// whose gradient for a motion of B is the normal at the witness points. For
+/// a held single-point contact (persistent_manifold.hpp). False (out
+/// untouched) when the cache holds no overlapping feature for these shapes
+/// or the edges are parallel.
+bool feature_contact(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
+                     const ContactCache& cache, ConvexContact& out);
+
 /// Same without a cache (cold start each time).
 ConvexContact collide(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
                       ContactWorkspace& ws, const NarrowphaseSettings& settings = {});

@@ -59,12 +59,14 @@ struct ManifoldSettings {
   /// Clipped points up to this far above the reference plane are kept [m]
   /// (with their negative depth), for speculative contacts.
   double margin = 0.0;
-  /// A clipped manifold is held (persistent_manifold.hpp) while no point of
-  /// either body has moved relative to the other by more than this fraction
-  /// of the smaller bounding radius since the clip; its depths then come from
-  /// the poses without a narrowphase query or a clip. 0, the default: every
-  /// step queries and clips (the exact path). Read by the time-stepping loop.
-  double persist_motion = 0.0;
+  /// A contact is held (persistent_manifold.hpp) while no point of either
+  /// body has moved relative to the other by more than this fraction of the
+  /// contact's depth at its last query: its depths then come from the held
+  /// features without a narrowphase query or a clip. What a hold misses (a
+  /// deeper corner or vertex taking over) is one-sided, a softer contact, so
+  /// the bound is on the depth, whose error it is. 0, the default: every step
+  /// queries and clips (the exact path). Read by the time-stepping loop.
+  double hold_fraction = 0.0;
 };
 
 /// Manifold of a contact found by collide() for the same shapes and poses.

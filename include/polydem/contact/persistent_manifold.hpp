@@ -39,17 +39,22 @@ struct PersistentManifold {
   Plane first[kMaxPoints], second[kMaxPoints];
   std::uint64_t feature[kMaxPoints] = {};
   double scale_a = 0, scale_b = 0;       ///< the bodies' scales at the clip (a grown body is clipped again)
+  double tolerance = 0;                  ///< the motion bound it is held within [m]
   std::uint32_t reference_face = 0, incident_face = 0;
   /// Bit k: point k's first plane is on the incident body; bit 4 + k: its second.
   std::uint8_t on_incident = 0;
   std::uint8_t count = 0;                ///< 0: nothing held
   bool reference_on_a = true;
+  /// A single-point contact is held (count 1, no planes): its depth comes
+  /// from the pair's cached feature (feature_contact(), convex_contact.hpp).
+  bool single = false;
 
-  void clear() { count = 0; }
+  void clear() { count = 0, single = false; }
 };
 
 /// Holds the clipped manifold `m` that contact_manifold() gave for shapes a,
-/// b at poses pa, pb (its ContactManifold::points), with the bodies' scales.
+/// b at poses pa, pb (its ContactManifold::points), with the bodies' scales
+/// and the motion bound `tolerance` [m] it is to be held within.
 /// A's planes are kept in `frame_a`, the frame they move with (pa for a body;
 /// a wall's own frame for the box solid cut around a body). The held points
 /// are checked against the clip's (position and depth within 1e-9 of the
@@ -57,16 +62,30 @@ struct PersistentManifold {
 /// points the planes do not give back clears `held`. Returns whether
 /// something is held.
 bool hold_manifold(const ContactManifold& m, const ConvexShape& a, const Pose& pa, const ConvexShape& b,
-                   const Pose& pb, const Pose& frame_a, double scale_a, double scale_b, PersistentManifold& held);
+                   const Pose& pb, const Pose& frame_a, double scale_a, double scale_b, double tolerance,
+                   PersistentManifold& held);
+
+/// Holds a single-point contact whose cached feature collide() has just
+/// certified: the motion bound's reference (B's pose in `frame_a`) and the
+/// scales, and the motion bound `tolerance` [m] it is held within. Later
+/// steps take the feature's depth (feature_contact()) instead of a query
+/// while single_held_within() allows.
+void hold_single(const Pose& frame_a, const Pose& pb, double scale_a, double scale_b, double tolerance,
+                 PersistentManifold& held);
+
+/// True when `held` holds a single point, the scales are the hold's and the
+/// motion bound is within the hold's tolerance for B's points within `reach_b`.
+bool single_held_within(const PersistentManifold& held, const Pose& frame_a, const Pose& pb, double scale_a,
+                        double scale_b, double reach_b);
 
 /// The held manifold with A's frame at `frame_a` and B at pb: true, with
 /// `out` filled (count, each point's world position, depth [m, > 0
 /// penetrating], direction and feature id, the reference normal, clipped,
-/// faces; kept = count), when the scales are those of the clip and the
-/// motion bound above is within `tolerance` [m] for B's points within
-/// `reach_b` [m] of its centre. False (and `out` untouched) otherwise: the
-/// caller clips again.
+/// faces; kept = count), when a clip is held, the scales are those of the
+/// clip and the motion bound above is within the hold's tolerance for B's
+/// points within `reach_b` [m] of its centre. False (and `out` untouched)
+/// otherwise: the caller clips again.
 bool update_held_manifold(const PersistentManifold& held, const Pose& frame_a, const Pose& pb, double scale_a,
-                          double scale_b, double tolerance, double reach_b, ContactManifold& out);
+                          double scale_b, double reach_b, ContactManifold& out);
 
 }  // namespace polydem

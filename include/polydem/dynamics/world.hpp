@@ -97,7 +97,7 @@ struct StepProfile {
   std::uint64_t steps = 0;
   std::uint64_t pair_queries = 0;  ///< polyhedron pairs sent to collide()
   std::uint64_t cache_hits = 0;    ///< of those, answered by the certified cached feature
-  std::uint64_t held = 0;          ///< pair and wall evaluations from a held manifold, without a query (ManifoldSettings::persist_motion)
+  std::uint64_t held = 0;          ///< pair and wall evaluations from a held manifold, without a query (ManifoldSettings::hold_fraction)
   std::uint64_t list_rebuilds = 0; ///< Verlet list rebuilds
 };
 

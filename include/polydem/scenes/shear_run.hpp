@@ -50,6 +50,9 @@ struct ShearRunResult {
   std::vector<std::string> warnings;
   std::string summary_path;
   double wall_s = 0;
+  /// The process's CPU time (user + system, all threads) [s] and its peak
+  /// resident memory [MB] when the run ended (a resumed run: since the resume).
+  double cpu_s = 0, peak_rss_mb = 0;
   std::size_t failed() const {
     std::size_t n = 0;
     for (const StressResult& t : tests) n += !t.failure.empty();

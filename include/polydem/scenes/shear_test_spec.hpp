@@ -44,13 +44,11 @@ struct ShearTestSpec {
   /// The volume law's calibration (contact.volume_calibration; LawSettings).
   VolumeCalibration volume_calibration = VolumeCalibration::largest_face;
   double gravity = 9.81;  ///< [m/s^2], along -z
-  /// Manifold law: a clip is held while the bodies have moved relative to
-  /// each other by at most this fraction of the smaller bounding radius
-  /// (contact.persist_motion; ManifoldSettings::persist_motion). 0: clip
-  /// every step. 1e-4: on the tiny scene (6 seeds, 100 kPa) the peak is the
-  /// exact path's within the seed spread, the shear stage's energy error
-  /// 0.030 against 0.020, the run 1.5x faster (docs/contact-laws.md).
-  double persist_motion = 1e-4;
+  /// Manifold law: a contact is held while the bodies have moved relative
+  /// to each other by at most this fraction of its depth at the last query
+  /// (contact.hold_fraction; ManifoldSettings::hold_fraction). 0: query and
+  /// clip every step. See docs/contact-laws.md, "Held contacts", for the choice.
+  double hold_fraction = 0.1;
 
   std::vector<double> normal_stress_kpa{50, 100, 150, 200};
   /// Lower box velocity [m/s]; 0: chosen so that the inertial number is
