@@ -47,8 +47,9 @@ struct ShearTestSpec {
   /// Manifold law: a contact is held while the bodies have moved relative
   /// to each other by at most this fraction of its depth at the last query
   /// (contact.hold_fraction; ManifoldSettings::hold_fraction). 0: query and
-  /// clip every step. See docs/contact-laws.md, "Held contacts", for the choice.
-  double hold_fraction = 0.1;
+  /// clip every step, the default: at 0.1 the quick start's fit fell to r2
+  /// 0.91 with energy errors of 0.08-0.11 (docs/contact-laws.md, "Held contacts").
+  double hold_fraction = 0.0;
 
   std::vector<double> normal_stress_kpa{50, 100, 150, 200};
   /// Lower box velocity [m/s]; 0: chosen so that the inertial number is
