@@ -229,15 +229,14 @@ ConvexContact collide(const ConvexShape& a, const Pose& pose_a, const ConvexShap
 }
 
 bool feature_contact(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
-                     const ContactCache& cache, ConvexContact& out) {
+                     ContactCache& cache, ConvexContact& out, const NarrowphaseSettings& settings) {
   if (cache.state != CacheState::overlapping || cache.feature == ContactFeature::none || !cache.fits(a, b))
     return false;
   const MinkowskiPair pair(a, pose_a, b, pose_b);
-  ContactCache c = cache;
   Penetration p;
   Vec3 poly[kMaxFacetVertices];
   int count = 0;
-  if (!feature_facet(pair, c, false, 0, p, poly, count)) return false;
+  if (!feature_facet(pair, cache, true, settings.relative_tolerance * pair.scale(), p, poly, count)) return false;
   out = ConvexContact{};
   out.status = ContactStatus::penetrating;
   out.distance = -p.depth;

@@ -3,6 +3,7 @@
 // body's frame, and the motion bound.
 #include "polydem/contact/persistent_manifold.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace polydem {
@@ -143,15 +144,25 @@ bool hold_manifold(const ContactManifold& m, const ConvexShape& a, const Pose& p
   return true;
 }
 
-bool update_held_manifold(const PersistentManifold& held, const Pose& frame_a, const Pose& pb, double scale_a,
-                          double scale_b, double reach_b, ContactManifold& out) {
+bool update_held_manifold(PersistentManifold& held, const ConvexShape* incident, const Pose& frame_a, const Pose& pb,
+                          double scale_a, double scale_b, double reach_b, ContactManifold& out) {
   if (held.single || !within_bound(held, frame_a, pb, scale_a, scale_b, reach_b)) return false;
   const Pose& ref = held.reference_on_a ? frame_a : pb;
   const Pose& inc = held.reference_on_a ? pb : frame_a;
   const Plane rw = to_world(held.reference, ref);
   ManifoldPoint pts[PersistentManifold::kMaxPoints];
-  for (int k = 0; k < held.count; ++k)
+  double deepest = -INFINITY;
+  for (int k = 0; k < held.count; ++k) {
     if (!held_point(held, k, ref, inc, rw, pts[k])) return false;
+    deepest = std::max(deepest, pts[k].depth);
+  }
+  if (incident) {
+    const std::uint32_t hint = held.deepest_hint < incident->vertex_count() ? held.deepest_hint : 0;
+    const std::uint32_t v = incident->support(-inc.direction_to_body(rw.normal), hint);
+    held.deepest_hint = v;
+    const double dv = rw.offset - rw.normal.dot(inc.to_world(incident->vertices[v]));
+    if (dv > deepest + 1e-9 * (incident->bounding_radius + std::abs(deepest))) return false;
+  }
   out.count = out.kept = held.count;
   for (int k = 0; k < held.count; ++k) out.points[k] = pts[k];
   out.normal = out.reference_normal = held.reference_on_a ? rw.normal : Vec3(-rw.normal);

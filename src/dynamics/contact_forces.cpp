@@ -386,12 +386,14 @@ void take_manifold(const ContactManifold& man, const ConvexContact& cc, double d
 
 /// The slot's held manifold at poses pa, pb (persistent_manifold.hpp) as the
 /// law's candidates, its points with positive depth; false (nothing taken)
-/// when no clip is held, the motion since it exceeds its tolerance or no
-/// point is below the reference face: then the caller queries and clips.
-bool take_held(PairSlot& s, const Pose& pa, const Pose& pb, double scale_a, double scale_b, double reach_b,
-               Candidate* cand, int& nc, double& depth) {
+/// when no clip is held, the motion since it exceeds its tolerance, a vertex
+/// of `incident` (the incident body's shape; null: not checked) is deeper
+/// than the held points or no point is below the reference face: then the
+/// caller queries and clips.
+bool take_held(PairSlot& s, const ConvexShape* incident, const Pose& pa, const Pose& pb, double scale_a,
+               double scale_b, double reach_b, Candidate* cand, int& nc, double& depth) {
   ContactManifold man;
-  if (!update_held_manifold(s.held, pa, pb, scale_a, scale_b, reach_b, man)) return false;
+  if (!update_held_manifold(s.held, incident, pa, pb, scale_a, scale_b, reach_b, man)) return false;
   for (int i = 0; i < man.count; ++i) {
     const ManifoldPoint& mp = man.points[i];
     if (mp.depth > 0) {
@@ -466,12 +468,13 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
     // moved since its clip: no query, no clip.
     const double hold = settings.manifold.hold_fraction;  // of the depth at the query
     bool held = law.law == ContactLaw::manifold && hold > 0 &&
-                take_held(s, pa, pb, scale[a], scale[b], radius[b], cand, nc, contact_depth);
+                take_held(s, s.held.reference_on_a ? &sb : &sa, pa, pb, scale[a], scale[b], radius[b], cand, nc,
+                          contact_depth);
     // a held single point: the cached feature's depth, without the certificate
     ConvexContact fc;
     if (!held && law.law == ContactLaw::manifold && hold > 0 &&
         single_held_within(s.held, pa, pb, scale[a], scale[b], radius[b]) &&
-        feature_contact(sa, pa, sb, pb, s.cache, fc) && fc.distance < 0) {
+        feature_contact(sa, pa, sb, pb, s.cache, fc, settings.narrowphase) && fc.distance < 0) {
       contact_depth = -fc.distance;
       cand[nc++] = {0.5 * (fc.point_a + fc.point_b), fc.normal, fc.normal, contact_depth, 0, 1, kSingleFeature};
       held = s.from_hold = true;
@@ -715,7 +718,8 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
     const Pose wall_pose{wall_rot, w.centre};
     const double hold = settings.manifold.hold_fraction;  // of the depth at the query
     const bool held = law.law == ContactLaw::manifold && hold > 0 &&
-                      take_held(s, wall_pose, pose, 1, scale[b], radius[b], cand, nc, contact_depth);
+                      take_held(s, s.held.reference_on_a ? &shp : nullptr, wall_pose, pose, 1, scale[b], radius[b],
+                                cand, nc, contact_depth);
     if (held) sharing = Sharing::shared;
     const ConvexContact cc = held ? ConvexContact{} : collide(box, box_pose, shp, pose, s.cache, ts.contact, settings.narrowphase);
     if (!held) s.queried = true, s.from_cache = cc.from_cache, s.held.clear();

@@ -99,11 +99,11 @@ TEST(PersistentManifold, HeldPointsAreTheFreshClipsWhileItsTopologyLasts) {
     const double bound = (rel1.rotation - rel0.rotation).norm() * r + (rel1.position - rel0.position).norm();
     ContactManifold out;
     held.tolerance = 0.999 * bound;
-    EXPECT_FALSE(update_held_manifold(held, p.pa, pb, 1, 1, r, out));
+    EXPECT_FALSE(update_held_manifold(held, nullptr, p.pa, pb, 1, 1, r, out));
     held.tolerance = 2 * bound;
-    EXPECT_FALSE(update_held_manifold(held, p.pa, pb, 1, 1.001, r, out)) << "a grown body is held";
+    EXPECT_FALSE(update_held_manifold(held, nullptr, p.pa, pb, 1, 1.001, r, out)) << "a grown body is held";
     held.tolerance = 1.001 * bound;
-    if (!update_held_manifold(held, p.pa, pb, 1, 1, r, out)) {
+    if (!update_held_manifold(held, nullptr, p.pa, pb, 1, 1, r, out)) {
       ++refused;
       continue;
     }
@@ -142,8 +142,9 @@ TEST(PersistentManifold, HeldPointsAreTheFreshClipsWhileItsTopologyLasts) {
 // A held single point (feature_contact()) against collide() with the same
 // cache: random overlapping pairs of cut spheres, their cache certified, then
 // B moved by 1e-7 to 1e-3 of its size. Wherever collide() certifies the same
-// feature with the same vertex, the two answers are the same to rounding; the
-// depth's gradient is the normal (finite differences of a translation of B).
+// feature (its vertex following the support in both), the two answers are
+// the same to rounding; the depth's gradient is the normal (finite
+// differences of a translation of B).
 TEST(PersistentManifold, HeldSinglePointIsTheCertifiedFeaturesAnswer) {
   const Library& lib = Library::get();
   Random rng(12);
@@ -164,19 +165,22 @@ TEST(PersistentManifold, HeldSinglePointIsTheCertifiedFeaturesAnswer) {
     const double r = sb.bounding_radius;
     const double size = r * std::pow(10.0, rng.uniform(-7, -3));
     const Pose pm = moved(pb, rng, size, size / r);
+    ContactCache hc = cache;
     ConvexContact held;
-    ASSERT_TRUE(feature_contact(sa, pa, sb, pm, cache, held));
+    if (!feature_contact(sa, pa, sb, pm, hc, held)) continue;  // an edge pair no longer supporting
     // the depth's gradient: moving B by e along u changes the depth by -e normal . u
     const Vec3 u = random_unit(rng);
     const double e = 1e-9 * r;
+    ContactCache hc2 = hc;
     ConvexContact h2;
-    ASSERT_TRUE(feature_contact(sa, pa, sb, Pose{pm.rotation, pm.position + e * u}, cache, h2));
-    worst_gradient = std::max(worst_gradient, std::abs((-h2.distance + held.distance) / e + held.normal.dot(u)));
+    ASSERT_TRUE(feature_contact(sa, pa, sb, Pose{pm.rotation, pm.position + e * u}, hc2, h2));
+    if (hc2.feature_index[1] == hc.feature_index[1])
+      worst_gradient = std::max(worst_gradient, std::abs((-h2.distance + held.distance) / e + held.normal.dot(u)));
     ContactCache c = cache;
     const ConvexContact fresh = collide(sa, pa, sb, pm, c, ws);
-    if (!fresh.from_cache || c.feature_index[0] != cache.feature_index[0] ||
-        c.feature_index[1] != cache.feature_index[1] || c.feature_index[2] != cache.feature_index[2] ||
-        c.feature_index[3] != cache.feature_index[3])
+    if (!fresh.from_cache || c.feature != hc.feature || c.feature_index[0] != hc.feature_index[0] ||
+        c.feature_index[1] != hc.feature_index[1] || c.feature_index[2] != hc.feature_index[2] ||
+        c.feature_index[3] != hc.feature_index[3])
       continue;
     ++same;
     worst_depth = std::max(worst_depth, std::abs(fresh.distance - held.distance) / r);

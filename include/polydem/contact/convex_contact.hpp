@@ -61,17 +61,19 @@ ConvexContact collide(const ConvexShape& a, const Pose& pose_a, const ConvexShap
                       ContactCache& cache, ContactWorkspace& ws, const NarrowphaseSettings& settings = {});
 
 /// The penetration of the feature pair that `cache` holds (a face of one body
-/// and the vertex of the other it was certified with, or two edges; see
-/// ContactCache) at these poses, without the support search or the
-/// certificate of collide(): the depth along that facet's normal, the normal
-/// and the witness points, as collide() gives them while the same feature
-/// and vertex stay certified. Its depth is a smooth function of the poses
-/// whose gradient for a motion of B is the normal at the witness points. For
-/// a held single-point contact (persistent_manifold.hpp). False (out
-/// untouched) when the cache holds no overlapping feature for these shapes
-/// or the edges are parallel.
+/// against the other's vertex, or two edges; see ContactCache) at these
+/// poses, without the certificate of collide(): the face's vertex follows
+/// the support (hill climbing from the cached one, stored back in `cache`),
+/// an edge pair must still support both bodies, and the depth along that
+/// facet's normal, the normal and the witness points are collide()'s while
+/// the same facet stays certified. Its depth is a smooth function of the
+/// poses while the vertex stays the same, with the normal at the witness
+/// points as its gradient for a motion of B. For a held single-point
+/// contact (persistent_manifold.hpp). False (out untouched) when the cache
+/// holds no overlapping feature for these shapes, the edges are parallel or
+/// no longer supporting.
 bool feature_contact(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,
-                     const ContactCache& cache, ConvexContact& out);
+                     ContactCache& cache, ConvexContact& out, const NarrowphaseSettings& settings = {});
 
 /// Same without a cache (cold start each time).
 ConvexContact collide(const ConvexShape& a, const Pose& pose_a, const ConvexShape& b, const Pose& pose_b,

@@ -41,6 +41,9 @@ struct PersistentManifold {
   double scale_a = 0, scale_b = 0;       ///< the bodies' scales at the clip (a grown body is clipped again)
   double tolerance = 0;                  ///< the motion bound it is held within [m]
   std::uint32_t reference_face = 0, incident_face = 0;
+  /// The incident body's deepest vertex below the reference plane at the
+  /// last update (hill-climbing hint, incident body's shape).
+  std::uint32_t deepest_hint = 0;
   /// Bit k: point k's first plane is on the incident body; bit 4 + k: its second.
   std::uint8_t on_incident = 0;
   std::uint8_t count = 0;                ///< 0: nothing held
@@ -82,10 +85,13 @@ bool single_held_within(const PersistentManifold& held, const Pose& frame_a, con
 /// `out` filled (count, each point's world position, depth [m, > 0
 /// penetrating], direction and feature id, the reference normal, clipped,
 /// faces; kept = count), when a clip is held, the scales are those of the
-/// clip and the motion bound above is within the hold's tolerance for B's
-/// points within `reach_b` [m] of its centre. False (and `out` untouched)
-/// otherwise: the caller clips again.
-bool update_held_manifold(const PersistentManifold& held, const Pose& frame_a, const Pose& pb, double scale_a,
-                          double scale_b, double reach_b, ContactManifold& out);
+/// clip, the motion bound above is within the hold's tolerance for B's
+/// points within `reach_b` [m] of its centre and, given the incident body's
+/// shape `incident`, no vertex of it is deeper below the reference plane
+/// than the deepest held point (a corner the hold does not track would take
+/// over; its support is found by hill climbing from held.deepest_hint,
+/// stored back). False (and `out` untouched) otherwise: the caller clips again.
+bool update_held_manifold(PersistentManifold& held, const ConvexShape* incident, const Pose& frame_a, const Pose& pb,
+                          double scale_a, double scale_b, double reach_b, ContactManifold& out);
 
 }  // namespace polydem
