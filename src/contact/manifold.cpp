@@ -12,7 +12,6 @@ namespace polydem {
 namespace {
 
 /// Clip labels (manifold_point.hpp, kClipSideLabel): a corner packs (previous, next).
-constexpr std::uint32_t kSideLabel = kClipSideLabel;
 std::uint32_t pack_labels(std::uint32_t prev, std::uint32_t next) { return (prev << 16) | next; }
 
 /// What a face hint tells about the faces' alignment with a direction d.
@@ -185,7 +184,7 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
     // cuts (the next label of its start corner) and on this side.
     nxt->clear();
     nlab->clear();
-    const std::uint32_t side_label = kSideLabel | static_cast<std::uint32_t>(i);
+    const std::uint32_t side_label = kClipSideLabel | static_cast<std::uint32_t>(i);
     for (std::size_t k = 0; k < nc; ++k) {
       const std::size_t j = k + 1 == nc ? 0 : k + 1;
       const double dp = depth[k], dq = depth[j];
@@ -227,8 +226,8 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
   // for those on R; with N^T lambda = n, d(depth) = -n . dp =
   // -(sum over planes on I of lambda_k N_k) . du.
   auto plane_of = [&](std::uint32_t label, Vec3& normal) -> bool {  // true: on I
-    if (label & kSideLabel) {
-      normal = side_normal(label & ~kSideLabel);
+    if (label & kClipSideLabel) {
+      normal = side_normal(label & ~kClipSideLabel);
       return false;
     }
     const std::size_t nv = ws.incident.size();

@@ -73,6 +73,20 @@ PathPoint path(const Loop& l, double t) {
   return p;
 }
 
+// A body on a wall going round a loop in t: tilted by tilt_y sin t about y
+// and tilt_x cos t about x, sliding by ax sin t along x and bobbing by
+// az sin 2t; its pose, velocity and angular velocity at t.
+PathPoint wall_wobble(const Vec3& x0, double t, double tilt_y, double tilt_x, double ax, double az) {
+  PathPoint p;
+  const double phi = tilt_y * std::sin(t), chi = tilt_x * std::cos(t);
+  const Eigen::Quaterniond ry(Eigen::AngleAxisd(phi, Vec3::UnitY())), rx(Eigen::AngleAxisd(chi, Vec3::UnitX()));
+  p.q = ry * rx;
+  p.w = tilt_y * std::cos(t) * Vec3::UnitY() - tilt_x * std::sin(t) * (ry * Vec3::UnitX());
+  p.x = x0 + Vec3(ax * std::sin(t), 0, az * std::sin(2 * t));
+  p.v = Vec3(ax * std::cos(t), 0, 2 * az * std::cos(2 * t));
+  return p;
+}
+
 struct LoopResult {
   double loop_work = 0, energy_mean = 0, energy_min = 1e300, half_work = 0, half_drop = 0;
   bool points_fixed = true;
@@ -245,16 +259,7 @@ TEST(LoopWork, HeldManifoldOnAWallIsTheGradientOfItsEnergy) {
   const Vec3 x0(0.001, -0.002, a - d0);
   const auto b = w.add_polyhedron(shp, w.polyhedron_mass(shp, 2650), x0, {1, 0, 0, 0});
   const double tilt = 4e-3, ax = 2e-4, az = 1e-5;
-  auto at = [&](double t) {
-    PathPoint p;
-    const double phi = tilt * std::sin(t), chi = 0.5 * tilt * std::cos(t);
-    const Eigen::Quaterniond ry(Eigen::AngleAxisd(phi, Vec3::UnitY())), rx(Eigen::AngleAxisd(chi, Vec3::UnitX()));
-    p.q = ry * rx;
-    p.w = tilt * std::cos(t) * Vec3::UnitY() - 0.5 * tilt * std::sin(t) * (ry * Vec3::UnitX());
-    p.x = x0 + Vec3(ax * std::sin(t), 0, az * std::sin(2 * t));
-    p.v = Vec3(ax * std::cos(t), 0, 2 * az * std::cos(2 * t));
-    return p;
-  };
+  auto at = [&](double t) { return wall_wobble(x0, t, tilt, 0.5 * tilt, ax, az); };
   const int n = 400;
   std::vector<double> g(n + 1);
   double energy = 0;
@@ -292,16 +297,7 @@ TEST(LoopWork, ManyCornerFaceOnAWallKeepsItsEnergyWhereTheFourChange) {
   const auto b = w.add_polyhedron(shp, m, x0, {1, 0, 0, 0});
   // tilt 4e-3 rad moves the corners' depths by 2e-5 m: all 24 stay below the face
   const double tilt = 4e-3, ax = 2e-4, az = 1e-5;
-  auto at = [&](double t) {
-    PathPoint p;
-    const double phi = tilt * std::sin(t), chi = tilt * std::cos(t);
-    const Eigen::Quaterniond ry(Eigen::AngleAxisd(phi, Vec3::UnitY())), rx(Eigen::AngleAxisd(chi, Vec3::UnitX()));
-    p.q = ry * rx;
-    p.w = tilt * std::cos(t) * Vec3::UnitY() - tilt * std::sin(t) * (ry * Vec3::UnitX());
-    p.x = x0 + Vec3(ax * std::sin(t), 0, az * std::sin(2 * t));
-    p.v = Vec3(ax * std::cos(t), 0, 2 * az * std::cos(2 * t));
-    return p;
-  };
+  auto at = [&](double t) { return wall_wobble(x0, t, tilt, tilt, ax, az); };
   const int n = 400;
   std::vector<double> g(n + 1);
   double energy = 0;
