@@ -234,7 +234,6 @@ void clear_totals(PairSlot& s) {
 void end_contact(PairSlot& s) {
   for (int j = 0; j < s.count; ++j) s.friction_loss += 0.5 * s.points[j].ks * s.points[j].shear.squaredNorm();
   s.count = 0;
-  s.held.clear();
 }
 
 void restiffen_volume_spring(PairSlot& s, double ks);
@@ -390,10 +389,10 @@ void take_manifold(const ContactManifold& man, const ConvexContact& cc, double d
 /// of `incident` (the incident body's shape; null: not checked) is deeper
 /// than the held points or no point is below the reference face: then the
 /// caller queries and clips.
-bool take_held(PairSlot& s, const ConvexShape* incident, const Pose& pa, const Pose& pb, double scale_a,
+bool take_held(PairSlot& s, PersistentManifold& hold, const ConvexShape* incident, const Pose& pa, const Pose& pb, double scale_a,
                double scale_b, double reach_b, Candidate* cand, int& nc, double& depth) {
   ContactManifold man;
-  if (!update_held_manifold(s.held, incident, pa, pb, scale_a, scale_b, reach_b, man)) return false;
+  if (!update_held_manifold(hold, incident, pa, pb, scale_a, scale_b, reach_b, man)) return false;
   for (int i = 0; i < man.count; ++i) {
     const ManifoldPoint& mp = man.points[i];
     if (mp.depth > 0) {
@@ -407,7 +406,7 @@ bool take_held(PairSlot& s, const ConvexShape* incident, const Pose& pa, const P
 
 }  // namespace
 
-void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
+void World::Impl::compute_pair(PairSlot& s, PersistentManifold* hold_state, ThreadScratch& ts) const {
   const std::uint32_t a = s.a, b = s.b;
   const Vec3 d = x[b] - x[a];
   const double reach = radius[a] + radius[b];
@@ -417,6 +416,7 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
     if (s.count != 0 || s.queried) {
       clear_totals(s);
       end_contact(s);
+      if (hold_state) hold_state->clear();
     }
     return;
   }
@@ -466,14 +466,14 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
     const Pose pa{rot[a], x[a]}, pb{rot[b], x[b]};
     // A held manifold (persistent_manifold.hpp) while the bodies have barely
     // moved since its clip: no query, no clip.
-    const double hold = settings.manifold.hold_fraction;  // of the depth at the query
+    const double hold = hold_state ? settings.manifold.hold_fraction : 0;  // of the depth at the query
     bool held = law.law == ContactLaw::manifold && hold > 0 &&
-                take_held(s, s.held.reference_on_a ? &sb : &sa, pa, pb, scale[a], scale[b], radius[b], cand, nc,
-                          contact_depth);
+                take_held(s, *hold_state, hold_state->reference_on_a ? &sb : &sa, pa, pb, scale[a], scale[b],
+                          radius[b], cand, nc, contact_depth);
     // a held single point: the cached feature's depth, without the certificate
     ConvexContact fc;
     if (!held && law.law == ContactLaw::manifold && hold > 0 &&
-        single_held_within(s.held, pa, pb, scale[a], scale[b], radius[b]) &&
+        single_held_within(*hold_state, pa, pb, scale[a], scale[b], radius[b]) &&
         feature_contact(sa, pa, sb, pb, s.cache, fc, settings.narrowphase) && fc.distance < 0) {
       contact_depth = -fc.distance;
       cand[nc++] = {0.5 * (fc.point_a + fc.point_b), fc.normal, fc.normal, contact_depth, 0, 1, kSingleFeature};
@@ -481,7 +481,10 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
     }
     if (held) sharing = Sharing::shared;
     const ConvexContact cc = held ? ConvexContact{} : collide(sa, pa, sb, pb, s.cache, ts.contact, settings.narrowphase);
-    if (!held) s.queried = true, s.from_cache = cc.from_cache, s.held.clear();
+    if (!held) {
+      s.queried = true, s.from_cache = cc.from_cache;
+      if (hold_state) hold_state->clear();
+    }
     const bool overlapping = cc.status == ContactStatus::penetrating || cc.status == ContactStatus::failed;
     if (!held && overlapping && cc.distance < 0) {
       contact_depth = -cc.distance;
@@ -507,9 +510,9 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
         sharing = Sharing::shared;
         take_manifold(man, cc, contact_depth, cand, nc);
         if (hold > 0 && nc > 0 && cand[0].feature != kSingleFeature)
-          hold_manifold(man, sa, pa, sb, pb, pa, scale[a], scale[b], hold * contact_depth, s.held);
+          hold_manifold(man, sa, pa, sb, pb, pa, scale[a], scale[b], hold * contact_depth, *hold_state);
         else if (hold > 0 && nc == 1 && cc.from_cache)  // its feature certified this step
-          hold_single(pa, pb, scale[a], scale[b], hold * contact_depth, s.held);
+          hold_single(pa, pb, scale[a], scale[b], hold * contact_depth, *hold_state);
       }
     }
   } else if (ka == ShapeKind::polyhedron || kb == ShapeKind::polyhedron) {
@@ -581,7 +584,10 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
   if (nc > 0) s.normal = cand[0].n;
   const Kin A{x[a], v[a], omega[a]}, B{x[b], v[b], omega[b]};
   apply_law(s, cand, nc, sharing, lp, A, B, volume_energy, volume_ks);
-  if (nc == 0) return;
+  if (nc == 0) {
+    if (hold_state) hold_state->clear();
+    return;
+  }
   if (volume_energy >= 0) {
     s.torque_b += s.couple;
     s.torque_a -= s.couple;
@@ -605,7 +611,7 @@ void World::Impl::compute_pair(PairSlot& s, ThreadScratch& ts) const {
   }
 }
 
-void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
+void World::Impl::compute_wall(PairSlot& s, PersistentManifold* hold_state, ThreadScratch& ts) const {
   const Wall& w = walls[s.a];
   const std::uint32_t b = s.b;
   clear_totals(s);
@@ -632,6 +638,7 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
     if (nc > 0) s.normal = cand[0].n;
     apply_law(s, cand, nc, sharing, lp, A, B, volume_energy, volume_ks, all, na);
     if (nc > 0 && volume_energy >= 0) s.torque_b += s.couple;
+    if (nc == 0 && hold_state) hold_state->clear();
   };
   if (h > radius[b]) {  // beyond the wall's face plane, for every solid
     finish();
@@ -716,13 +723,16 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
     // which move with the body, are out of its reach). Held only while the
     // clip's four points are all its points (no separate energy points).
     const Pose wall_pose{wall_rot, w.centre};
-    const double hold = settings.manifold.hold_fraction;  // of the depth at the query
+    const double hold = hold_state ? settings.manifold.hold_fraction : 0;  // of the depth at the query
     const bool held = law.law == ContactLaw::manifold && hold > 0 &&
-                      take_held(s, s.held.reference_on_a ? &shp : nullptr, wall_pose, pose, 1, scale[b], radius[b],
-                                cand, nc, contact_depth);
+                      take_held(s, *hold_state, hold_state->reference_on_a ? &shp : nullptr, wall_pose, pose, 1,
+                                scale[b], radius[b], cand, nc, contact_depth);
     if (held) sharing = Sharing::shared;
     const ConvexContact cc = held ? ConvexContact{} : collide(box, box_pose, shp, pose, s.cache, ts.contact, settings.narrowphase);
-    if (!held) s.queried = true, s.from_cache = cc.from_cache, s.held.clear();
+    if (!held) {
+      s.queried = true, s.from_cache = cc.from_cache;
+      if (hold_state) hold_state->clear();
+    }
     const bool overlapping = cc.status == ContactStatus::penetrating || cc.status == ContactStatus::failed;
     if (!held && overlapping && cc.distance < 0) {
       contact_depth = -cc.distance;
@@ -746,7 +756,7 @@ void World::Impl::compute_wall(PairSlot& s, ThreadScratch& ts) const {
         sharing = Sharing::shared;
         take_manifold(man, cc, contact_depth, cand, nc, &ts, &all, &na);
         if (hold > 0 && nc > 0 && !all && man.kept == man.count && cand[0].feature != kSingleFeature)
-          hold_manifold(man, box, box_pose, shp, pose, wall_pose, 1, scale[b], hold * contact_depth, s.held);
+          hold_manifold(man, box, box_pose, shp, pose, wall_pose, 1, scale[b], hold * contact_depth, *hold_state);
       }
     }
   } else if (law.law == ContactLaw::volume) {

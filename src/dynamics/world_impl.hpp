@@ -37,11 +37,12 @@ struct PointResult {
 };
 
 /// One candidate pair (body-body, or wall-body) of the Verlet list, with
-/// its persistent memory and this step's forces.
+/// its persistent memory and this step's forces (904 bytes; a held manifold,
+/// when holding is on, lives beside it in World::Impl::slot_holds).
 struct PairSlot {
   static constexpr int kMaxPoints = 4;
   // What the per-step scans (reduction, limits) read comes first: one or two
-  // cache lines per slot instead of one at each end of ~850 bytes.
+  // cache lines per slot instead of one at each end of it.
   std::uint32_t a = 0, b = 0;  ///< bodies (a < b); for wall slots a = wall, b = body
   int count = 0;               ///< active points (this step)
   bool from_cache = false, queried = false;
@@ -53,7 +54,6 @@ struct PairSlot {
   Vec3 normal = Vec3::UnitZ();  ///< from a to b (walls: from the body into the wall)
   Vec3 couple = Vec3::Zero();      ///< volume law: pure couple on b (included in torque_b; a gets -couple)
   ContactCache cache;
-  PersistentManifold held;  ///< the last clip, while ManifoldSettings::hold_fraction allows
   PointState points[kMaxPoints];
   PointResult result[kMaxPoints];
 };
@@ -149,6 +149,10 @@ struct World::Impl {
   std::vector<BodyPair> pairs;        ///< body-body candidates
   std::vector<PairSlot> slots;        ///< aligned with pairs
   std::vector<PairSlot> wall_slots;   ///< (wall, body) candidates, sorted
+  /// Each slot's held manifold (persistent_manifold.hpp), aligned with slots
+  /// and wall_slots while ManifoldSettings::hold_fraction > 0, else empty: the
+  /// ~500 bytes of a hold are not walked with the slots of the exact path.
+  std::vector<PersistentManifold> slot_holds, wall_slot_holds;
   std::vector<Vec3> x_ref;            ///< positions at the last rebuild
   std::vector<double> r_ref;
   std::vector<Vec3> wall_ref;
@@ -185,8 +189,10 @@ struct World::Impl {
   void rebuild_list();
   bool list_expired() const;
   void evaluate_forces();
-  void compute_pair(PairSlot& s, ThreadScratch& ts) const;
-  void compute_wall(PairSlot& s, ThreadScratch& ts) const;
+  /// The law on one candidate slot; `hold`: its held manifold (null while
+  /// holding is off).
+  void compute_pair(PairSlot& s, PersistentManifold* hold, ThreadScratch& ts) const;
+  void compute_wall(PairSlot& s, PersistentManifold* hold, ThreadScratch& ts) const;
   void integrate_first_half(double h);
   void integrate_second_half(double h);
   void check_limits() const;

@@ -96,6 +96,8 @@ void state_io(IO& io, W& w) {
   io.vec(w.pairs);
   io.vec(w.slots);
   io.vec(w.wall_slots);
+  io.vec(w.slot_holds);
+  io.vec(w.wall_slot_holds);
   io.vec(w.x_ref);
   io.vec(w.r_ref);
   io.vec(w.wall_ref);
@@ -119,7 +121,7 @@ void state_io(IO& io, W& w) {
 std::uint64_t layout_code() {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the sizes
   for (std::uint64_t v : {sizeof(World::Impl), sizeof(PairSlot), sizeof(BodyPair), sizeof(Wall), sizeof(ContactCache),
-                          sizeof(EnergyTerms), sizeof(WorldSettings)})
+                          sizeof(EnergyTerms), sizeof(WorldSettings), sizeof(PersistentManifold)})
     for (int k = 0; k < 8; ++k) h = (h ^ ((v >> (8 * k)) & 0xFF)) * 1099511628211ull;
   return h;
 }

@@ -21,21 +21,34 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 bool moves(BodyKind k) { return k == BodyKind::free || k == BodyKind::force_driven; }
 
 /// Merges the old slots into the new sorted pair list in one pass: a pair
-/// present in both keeps its cache, points and springs.
-void merge_slots(std::vector<PairSlot>& slots, const std::vector<BodyPair>& keys) {
+/// present in both keeps its cache, points and springs, and its hold when
+/// `holds` is aligned with the slots (it is then aligned with the new ones).
+void merge_slots(std::vector<PairSlot>& slots, std::vector<PersistentManifold>& holds,
+                 const std::vector<BodyPair>& keys) {
+  const bool holding = !holds.empty() && holds.size() == slots.size();
   std::vector<PairSlot> out(keys.size());
+  std::vector<PersistentManifold> out_holds(holding ? keys.size() : 0);
   std::size_t j = 0;
   for (std::size_t i = 0; i < keys.size(); ++i) {
     const BodyPair k = keys[i];
     while (j < slots.size() && BodyPair{slots[j].a, slots[j].b} < k) ++j;
     if (j < slots.size() && slots[j].a == k.first && slots[j].b == k.second) {
       out[i] = slots[j];
+      if (holding) out_holds[i] = holds[j];
     } else {
       out[i].a = k.first;
       out[i].b = k.second;
     }
   }
   slots.swap(out);
+  holds.swap(out_holds);
+}
+
+/// Keeps `holds` aligned with `slots` while holding is on, empty while off
+/// (a slot without its hold is queried: nothing held is lost but time).
+void align_holds(std::vector<PersistentManifold>& holds, std::size_t n, bool on) {
+  if (!on) holds.clear();
+  else if (holds.size() != n) holds.assign(n, PersistentManifold{});
 }
 
 /// Exact rotation of q by the world angular velocity w over h. Below an
@@ -116,7 +129,7 @@ void World::Impl::rebuild_list() {
     }
   }
   pairs = keys;
-  merge_slots(slots, keys);
+  merge_slots(slots, slot_holds, keys);
   std::vector<BodyPair> wkeys;
   for (std::uint32_t k = 0; k < walls.size(); ++k) {
     const Wall& w = walls[k];
@@ -135,7 +148,7 @@ void World::Impl::rebuild_list() {
       wkeys.push_back({k, b});
     }
   }
-  merge_slots(wall_slots, wkeys);
+  merge_slots(wall_slots, wall_slot_holds, wkeys);
   x_ref = x;
   r_ref = radius;
   wall_ref.resize(walls.size());
@@ -149,13 +162,18 @@ void World::Impl::evaluate_forces() {
   const int threads = settings.threads;
   if (static_cast<int>(scratch.size()) < threads + 1) scratch.resize(threads + 1);
   auto t0 = Clock::now();
+  const bool holding = settings.manifold.hold_fraction > 0;
+  align_holds(slot_holds, slots.size(), holding);
+  align_holds(wall_slot_holds, wall_slots.size(), holding);
+  PersistentManifold* const ph = holding ? slot_holds.data() : nullptr;
+  PersistentManifold* const wh = holding ? wall_slot_holds.data() : nullptr;
   parallel_range(threads, slots.size(), 64, [&](std::size_t lo, std::size_t hi, int ts) {
     ThreadScratch& sc = *scratch[ts].p;
-    for (std::size_t i = lo; i < hi; ++i) compute_pair(slots[i], sc);
+    for (std::size_t i = lo; i < hi; ++i) compute_pair(slots[i], ph ? ph + i : nullptr, sc);
   });
   parallel_range(threads, wall_slots.size(), 64, [&](std::size_t lo, std::size_t hi, int ts) {
     ThreadScratch& sc = *scratch[ts].p;
-    for (std::size_t i = lo; i < hi; ++i) compute_wall(wall_slots[i], sc);
+    for (std::size_t i = lo; i < hi; ++i) compute_wall(wall_slots[i], wh ? wh + i : nullptr, sc);
   });
   profile.narrowphase += seconds_since(t0);
   t0 = Clock::now();
