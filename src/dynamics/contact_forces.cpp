@@ -655,6 +655,15 @@ void World::Impl::compute_wall(PairSlot& s, PersistentManifold* hold_state, Thre
   const Vec3 rel = x[b] - w.centre;
   const double cu = rel.dot(w.u), cv = rel.dot(w.v);
   const double margin = 0.5 * rb_;
+  // A body whose bounding sphere lies over the rectangle, inside its edges,
+  // can meet only its face: the half-space of the face is then the box solid
+  // exactly, and the polyhedron meets it as it meets a plane wall (every
+  // vertex below the face, no clip whose faces change; below). The box
+  // solid's clip serves only within R of the edges. (The tighter test of the
+  // sphere's cap below the face's plane switches between the two as the
+  // depth changes: on tiny.toml, six seeds at 100 kPa, its energy errors
+  // were twice the bounding sphere's.)
+  const bool over_face = rect && std::abs(cu) + rb_ <= w.half_u && std::abs(cv) + rb_ <= w.half_v;
   const double u0 = std::max(-w.half_u, cu - rb_ - margin), u1 = std::min(w.half_u, cu + rb_ + margin);
   const double v0 = std::max(-w.half_v, cv - rb_ - margin), v1 = std::min(w.half_v, cv + rb_ + margin);
   if (rect && (u0 >= u1 || v0 >= v1 || h < -thick - rb_)) {
@@ -710,7 +719,7 @@ void World::Impl::compute_wall(PairSlot& s, PersistentManifold* hold_state, Thre
       const auto& m = members[shape_index[b] + k];
       sphere_wall(x[b] + rot[b] * (m.centre * scale[b]), m.radius * scale[b], k);
     }
-  } else if (rect) {
+  } else if (rect && !over_face) {
     // A polyhedron against the box: the body-body path.
     ConvexShape& box = ts.wall_box;
     for (std::size_t i = 0; i < box.vertices.size(); ++i) box.vertices[i] = box.vertices[i].cwiseSign().cwiseProduct(half);
@@ -763,10 +772,13 @@ void World::Impl::compute_wall(PairSlot& s, PersistentManifold* hold_state, Thre
     const Plane plane{n, n.dot(w.centre)};  // the half-space n . x <= n . c
     const ConvexShape& shp = body_shape(b);
     const Pose pose{rot[b], x[b]};
+    if (hold_state) hold_state->clear();
     // the lowest vertex decides whether the body reaches the wall's plane
-    const std::uint32_t hint = s.cache.hint_a < shp.vertex_count() ? s.cache.hint_a : 0;
+    // (its hint: hint_b over a rectangle, whose box query keeps the body's there)
+    std::uint32_t& hint_slot = rect ? s.cache.hint_b : s.cache.hint_a;
+    const std::uint32_t hint = hint_slot < shp.vertex_count() ? hint_slot : 0;
     const std::uint32_t lo = shp.support(-(rot[b].transpose() * n), hint);
-    s.cache.hint_a = lo;
+    hint_slot = lo;
     const double dep = plane.offset - n.dot(pose.to_world(shp.vertices[lo]));
     if (dep > 0) {
       const double area_ref = max_face_area[shape_index[b]] * scale[b] * scale[b];
@@ -787,11 +799,13 @@ void World::Impl::compute_wall(PairSlot& s, PersistentManifold* hold_state, Thre
     const Plane plane{n, n.dot(w.centre)};  // the half-space n . x <= n . c
     const ConvexShape& shp = body_shape(b);
     const Pose pose{rot[b], x[b]};
+    if (hold_state) hold_state->clear();
     // the lowest vertex (hill climbing from last step's) decides whether any
     // vertex is below the plane before all of them are scanned
-    const std::uint32_t hint = s.cache.hint_a < shp.vertex_count() ? s.cache.hint_a : 0;
+    std::uint32_t& hint_slot = rect ? s.cache.hint_b : s.cache.hint_a;
+    const std::uint32_t hint = hint_slot < shp.vertex_count() ? hint_slot : 0;
     const std::uint32_t lo = shp.support(-(rot[b].transpose() * n), hint);
-    s.cache.hint_a = lo;
+    hint_slot = lo;
     const double dlo = plane.offset - n.dot(pose.to_world(shp.vertices[lo]));
     if (dlo > 0) {
       contact_depth = dlo;

@@ -255,7 +255,10 @@ TEST(LoopWork, HeldManifoldOnAWallIsTheGradientOfItsEnergy) {
   World w(s);
   const double a = 0.005, d0 = 1e-4;
   const auto shp = w.add_shape(test::box_shape(a, a, a));
-  w.add_wall(Wall::rectangle(Vec3::Zero(), Vec3::UnitZ(), Vec3::UnitX(), 0.05, 0.05));
+  // 16 mm wide: the cube's face stays over the rectangle all round the loop,
+  // its bounding sphere (8.7 mm) reaches within R of the edges, so the box
+  // solid is clipped (over the face alone the wall meets it as a plane)
+  w.add_wall(Wall::rectangle(Vec3::Zero(), Vec3::UnitZ(), Vec3::UnitX(), 0.008, 0.008));
   const Vec3 x0(0.001, -0.002, a - d0);
   const auto b = w.add_polyhedron(shp, w.polyhedron_mass(shp, 2650), x0, {1, 0, 0, 0});
   const double tilt = 4e-3, ax = 2e-4, az = 1e-5;
@@ -395,6 +398,50 @@ TEST(WallSolids, CubeDrivenAcrossTheGapEdgeMeetsItContinuously) {
       // small fraction of the peak)
       EXPECT_LT(worst, 1e-2 * peak) << to_string(law);
     }
+  }
+}
+
+// Over its face, away from its edges, a rectangle wall is its plane: a cut
+// sphere bouncing and rocking on a rectangle 20 cm wide follows, bit for bit,
+// the trajectory it has on the plane of that rectangle (every law; the
+// rectangle's box solid is clipped only where the body's part below the face
+// comes within reach of an edge). The volume law's undamped bounce also keeps
+// its energy to 1e-3 of the initial kinetic energy (measured 1.7e-4); the
+// linear laws' balance is printed (their force has a kink where each corner
+// touches down, and the point law's jumps between corners).
+TEST(WallSolids, OverItsFaceARectangleIsItsPlane) {
+  for (ContactLaw law : {ContactLaw::point, ContactLaw::manifold, ContactLaw::volume}) {
+    Vec3 end[2];
+    double ke0 = 0, worst = 0, touched = 0;
+    for (int rect = 0; rect < 2; ++rect) {
+      WorldSettings s;
+      s.laws.law = law;
+      s.laws.volume_calibration = VolumeCalibration::sphere_pair;
+      s.laws.material.kn = 1e6;
+      s.gravity = Vec3(0, 0, -981);
+      World w(s);
+      const double r = 0.01;
+      const auto sh = w.add_shape(test::cut_sphere_shape(r, 120, 0.4));
+      if (rect) w.add_wall(Wall::rectangle(Vec3::Zero(), Vec3::UnitZ(), Vec3::UnitX(), 0.1, 0.1));
+      else w.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
+      const auto b = w.add_polyhedron(sh, w.polyhedron_mass(sh, 2650), Vec3(0, 0, 1.3 * r), {0.8, 0.4, 0.3, 0.2});
+      w.set_velocity(b, Vec3(0.05, -0.02, -0.5));
+      w.set_angular_velocity(b, Vec3(3, -5, 2));
+      w.reset_energy();
+      ke0 = w.energy().kinetic();
+      for (int k = 0; k < 200; ++k) {
+        w.step(100);
+        const EnergyTerms e = w.energy();
+        if (rect) worst = std::max(worst, std::abs(e.balance)), touched = std::max(touched, e.elastic_normal);
+      }
+      end[rect] = w.position(b);
+      ASSERT_LT(std::abs(end[rect].x()) + r, 0.1) << "the body left the rectangle's face";
+    }
+    std::printf("%-9s rectangle against plane: end positions differ by %.3e m; undamped bounce: |balance| <= %.3e of "
+                "the kinetic energy\n", to_string(law).c_str(), (end[1] - end[0]).norm(), worst / ke0);
+    EXPECT_GT(touched, 0) << to_string(law);
+    EXPECT_EQ(end[0], end[1]) << to_string(law);
+    if (law == ContactLaw::volume) EXPECT_LT(worst, 1e-3 * ke0) << to_string(law);
   }
 }
 
