@@ -18,13 +18,11 @@ struct Penetration {
 };
 
 // The cached feature pair's facet at the current poses: its normal n and
-// depth d (A's frame), the witness points and the facet's polygon. With
-// `resupport`, the vertex of a face feature follows the support (hill
-// climbing from the cached one, stored back) and an edge pair must still
-// support both bodies (within tol); without, the cached vertex and edges are
-// taken as they are (feature_contact()). False: no such facet.
-bool feature_facet(const MinkowskiPair& pair, ContactCache& c, bool resupport, double tol, Penetration& out,
-                   Vec3* poly, int& count) {
+// depth d (A's frame), the witness points and the facet's polygon. The vertex
+// of a face feature follows the support (hill climbing from the cached one,
+// stored back) and an edge pair must still support both bodies (within tol).
+// False: no such facet.
+bool feature_facet(const MinkowskiPair& pair, ContactCache& c, double tol, Penetration& out, Vec3* poly, int& count) {
   const ConvexShape& A = *pair.shape_a;
   const ConvexShape& B = *pair.shape_b;
   const Mat3& R = pair.b_in_a.rotation;
@@ -40,7 +38,7 @@ bool feature_facet(const MinkowskiPair& pair, ContactCache& c, bool resupport, d
       if (fv.size() > kMaxFacetVertices) return false;
       n = A.face_planes[f].normal;
       if (c.feature_index[1] >= B.vertex_count()) return false;
-      const std::uint32_t vb = resupport ? B.support(-(R.transpose() * n), c.feature_index[1]) : c.feature_index[1];
+      const std::uint32_t vb = B.support(-(R.transpose() * n), c.feature_index[1]);
       c.feature_index[1] = vb;
       const Vec3 b = R * B.vertices[vb] + t;
       d = A.face_planes[f].offset - n.dot(b);
@@ -57,7 +55,7 @@ bool feature_facet(const MinkowskiPair& pair, ContactCache& c, bool resupport, d
       const Vec3 ng = R * B.face_planes[g].normal;
       n = -ng;
       if (c.feature_index[1] >= A.vertex_count()) return false;
-      const std::uint32_t va = resupport ? A.support(n, c.feature_index[1]) : c.feature_index[1];
+      const std::uint32_t va = A.support(n, c.feature_index[1]);
       c.feature_index[1] = va;
       const Vec3& a = A.vertices[va];
       d = n.dot(a) + B.face_planes[g].offset + ng.dot(t);
@@ -79,12 +77,10 @@ bool feature_facet(const MinkowskiPair& pair, ContactCache& c, bool resupport, d
       if (n.dot(c.direction) < 0) n = -n;
       // Both edges must still be supporting: nothing of A beyond a0 along n,
       // nothing of B beyond b0 along -n.
-      if (resupport) {
-        const std::uint32_t sa = A.support(n, c.feature_index[0]);
-        if (n.dot(A.vertices[sa]) > n.dot(a0) + tol) return false;
-        const std::uint32_t sb = B.support(-(R.transpose() * n), c.feature_index[2]);
-        if (n.dot(R * B.vertices[sb] + t) < n.dot(b0) - tol) return false;
-      }
+      const std::uint32_t sa = A.support(n, c.feature_index[0]);
+      if (n.dot(A.vertices[sa]) > n.dot(a0) + tol) return false;
+      const std::uint32_t sb = B.support(-(R.transpose() * n), c.feature_index[2]);
+      if (n.dot(R * B.vertices[sb] + t) < n.dot(b0) - tol) return false;
       d = n.dot(a0 - b0);
       poly[0] = a0 - b0, poly[1] = a1 - b0, poly[2] = a1 - b1, poly[3] = a0 - b1;
       count = 4;
@@ -110,7 +106,7 @@ bool feature_facet(const MinkowskiPair& pair, ContactCache& c, bool resupport, d
 bool certify(const MinkowskiPair& pair, ContactCache& c, double tol, Penetration& out) {
   Vec3 poly[kMaxFacetVertices];
   int count = 0;
-  if (!feature_facet(pair, c, true, tol, out, poly, count)) return false;
+  if (!feature_facet(pair, c, tol, out, poly, count)) return false;
   const Vec3 n = out.n;
   const double d = out.depth;
   if (!(d > tol)) return false;  // shallow or separated: let GJK decide
@@ -236,7 +232,7 @@ bool feature_contact(const ConvexShape& a, const Pose& pose_a, const ConvexShape
   Penetration p;
   Vec3 poly[kMaxFacetVertices];
   int count = 0;
-  if (!feature_facet(pair, cache, true, settings.relative_tolerance * pair.scale(), p, poly, count)) return false;
+  if (!feature_facet(pair, cache, settings.relative_tolerance * pair.scale(), p, poly, count)) return false;
   out = ConvexContact{};
   out.status = ContactStatus::penetrating;
   out.distance = -p.depth;

@@ -389,8 +389,8 @@ void take_manifold(const ContactManifold& man, const ConvexContact& cc, double d
 /// of `incident` (the incident body's shape; null: not checked) is deeper
 /// than the held points or no point is below the reference face: then the
 /// caller queries and clips.
-bool take_held(PairSlot& s, PersistentManifold& hold, const ConvexShape* incident, const Pose& pa, const Pose& pb, double scale_a,
-               double scale_b, double reach_b, Candidate* cand, int& nc, double& depth) {
+bool take_held(PairSlot& s, PersistentManifold& hold, const ConvexShape* incident, const Pose& pa, const Pose& pb,
+               double scale_a, double scale_b, double reach_b, Candidate* cand, int& nc, double& depth) {
   ContactManifold man;
   if (!update_held_manifold(hold, incident, pa, pb, scale_a, scale_b, reach_b, man)) return false;
   for (int i = 0; i < man.count; ++i) {
@@ -664,6 +664,17 @@ void World::Impl::compute_wall(PairSlot& s, PersistentManifold* hold_state, Thre
   // depth changes: on tiny.toml, six seeds at 100 kPa, its energy errors
   // were twice the bounding sphere's.)
   const bool over_face = rect && std::abs(cu) + rb_ <= w.half_u && std::abs(cv) + rb_ <= w.half_v;
+  // A polyhedron against the face's plane (a plane wall, or a rectangle over
+  // its face): nothing is held, and its lowest vertex, by hill climbing from
+  // last step's (kept in hint_b over a rectangle, where the box query keeps the
+  // body's), decides whether it reaches the plane before anything else is
+  // computed.
+  auto lowest_vertex = [&](const ConvexShape& shp) {
+    if (hold_state) hold_state->clear();
+    std::uint32_t& hint = rect ? s.cache.hint_b : s.cache.hint_a;
+    hint = shp.support(-(rot[b].transpose() * n), hint < shp.vertex_count() ? hint : 0);
+    return hint;
+  };
   const double u0 = std::max(-w.half_u, cu - rb_ - margin), u1 = std::min(w.half_u, cu + rb_ + margin);
   const double v0 = std::max(-w.half_v, cv - rb_ - margin), v1 = std::min(w.half_v, cv + rb_ + margin);
   if (rect && (u0 >= u1 || v0 >= v1 || h < -thick - rb_)) {
@@ -772,13 +783,7 @@ void World::Impl::compute_wall(PairSlot& s, PersistentManifold* hold_state, Thre
     const Plane plane{n, n.dot(w.centre)};  // the half-space n . x <= n . c
     const ConvexShape& shp = body_shape(b);
     const Pose pose{rot[b], x[b]};
-    if (hold_state) hold_state->clear();
-    // the lowest vertex decides whether the body reaches the wall's plane
-    // (its hint: hint_b over a rectangle, whose box query keeps the body's there)
-    std::uint32_t& hint_slot = rect ? s.cache.hint_b : s.cache.hint_a;
-    const std::uint32_t hint = hint_slot < shp.vertex_count() ? hint_slot : 0;
-    const std::uint32_t lo = shp.support(-(rot[b].transpose() * n), hint);
-    hint_slot = lo;
+    const std::uint32_t lo = lowest_vertex(shp);
     const double dep = plane.offset - n.dot(pose.to_world(shp.vertices[lo]));
     if (dep > 0) {
       const double area_ref = max_face_area[shape_index[b]] * scale[b] * scale[b];
@@ -799,13 +804,7 @@ void World::Impl::compute_wall(PairSlot& s, PersistentManifold* hold_state, Thre
     const Plane plane{n, n.dot(w.centre)};  // the half-space n . x <= n . c
     const ConvexShape& shp = body_shape(b);
     const Pose pose{rot[b], x[b]};
-    if (hold_state) hold_state->clear();
-    // the lowest vertex (hill climbing from last step's) decides whether any
-    // vertex is below the plane before all of them are scanned
-    std::uint32_t& hint_slot = rect ? s.cache.hint_b : s.cache.hint_a;
-    const std::uint32_t hint = hint_slot < shp.vertex_count() ? hint_slot : 0;
-    const std::uint32_t lo = shp.support(-(rot[b].transpose() * n), hint);
-    hint_slot = lo;
+    const std::uint32_t lo = lowest_vertex(shp);
     const double dlo = plane.offset - n.dot(pose.to_world(shp.vertices[lo]));
     if (dlo > 0) {
       contact_depth = dlo;
