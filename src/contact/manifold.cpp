@@ -155,13 +155,19 @@ ContactManifold manifold(const ConvexShape& a, const Pose& pose_a, const ConvexS
   Vec3 centre = Vec3::Zero();
   double reach = 0;  // k
   auto fit_sphere = [&] {
-    centre = Vec3::Zero();
-    for (const Vec3& p : *cur) centre += p;
-    centre /= static_cast<double>(cur->size());
+    // local sums: accumulating into the captured centre made every corner a
+    // store and a reload (14 % of a quick-study run in this loop)
+    const Vec3* p = cur->data();
+    const std::size_t np = cur->size();
+    double sx = 0, sy = 0, sz = 0;
+    for (std::size_t k = 0; k < np; ++k) sx += p[k].x(), sy += p[k].y(), sz += p[k].z();
+    const double n = static_cast<double>(np);
+    const Vec3 c(sx / n, sy / n, sz / n);
     double r2 = 0;
-    for (const Vec3& p : *cur) r2 = std::max(r2, (p - centre).squaredNorm());
+    for (std::size_t k = 0; k < np; ++k) r2 = std::max(r2, (p[k] - c).squaredNorm());
     const double radius = std::sqrt(r2);
-    reach = radius + 1e-12 * (centre.norm() + radius + ref.bounding_radius);
+    centre = c;
+    reach = radius + 1e-12 * (c.norm() + radius + ref.bounding_radius);
   };
   if (!cur->empty()) fit_sphere();
   for (std::size_t i = 0; i < rf.size() && !cur->empty(); ++i) {
