@@ -232,12 +232,13 @@ ShearTestSpec read_shear_test_spec(const std::string& path, const std::vector<st
     }
   }
   if (const toml::table* g = r.table(root, "growth", false)) {
-    r.check_keys(*g, "growth.", {"steps", "settle_unbalanced_ratio", "settle_kinetic_ratio", "max_settle_steps", "local_damping",
+    r.check_keys(*g, "growth.", {"steps", "settle_unbalanced_ratio", "settle_kinetic_ratio", "max_settle_steps", "relax_steps", "local_damping",
                               "restitution", "friction"});
     s.growth_steps = r.integer(*g, "growth.", "steps", s.growth_steps, 1, 100000000);
     s.settle_unbalanced_ratio = r.number(*g, "growth.", "settle_unbalanced_ratio", s.settle_unbalanced_ratio, 0, 1, true);
     s.settle_kinetic_ratio = r.number(*g, "growth.", "settle_kinetic_ratio", s.settle_kinetic_ratio, 0, 1, true);
     s.max_settle_steps = r.integer(*g, "growth.", "max_settle_steps", s.max_settle_steps, 0, 100000000);
+    s.relax_steps = r.integer(*g, "growth.", "relax_steps", s.relax_steps, 0, 100000000);
     s.growth_damping = r.damping(*g, "growth.", s.growth_damping);
     if (g->contains("friction")) s.growth_friction = r.number(*g, "growth.", "friction", 0, 0, inf);
   }

@@ -201,35 +201,52 @@ PreparedSample prepare_sample(const ShearTestSpec& spec, const ParticleLibrary& 
   };
   out.growth_friction = std::min(spec.growth_friction.value_or(spec.material.friction), spec.material.friction);
   set_friction(out.growth_friction);
+  const std::int64_t relax_cap = out.growth_friction < spec.material.friction ? spec.relax_steps : 0;
+  const std::int64_t total = spec.growth_steps + relax_cap + spec.max_settle_steps;  // for the progress line
   const std::int64_t chunk = 100;
   for (std::int64_t k = 0; k < spec.growth_steps; k += chunk) {
     const double s = placement.scale + (1 - placement.scale) * std::min(1.0, double(k + chunk) / spec.growth_steps);
     for (std::uint32_t i = 0; i < w.body_count(); ++i) w.set_scale(i, s);
     if (k % (10 * chunk) == 0) set_dt(w, choose_dt(w, spec));
     advance(w, chunk, "growth");
-    if (progress) progress("grow", k + chunk, spec.growth_steps + spec.max_settle_steps);
+    if (progress) progress("grow", k + chunk, total);
   }
-  set_friction(spec.material.friction);
-  out.dt = choose_dt(w, spec, &out.dt_limit);
-  set_dt(w, out.dt);
-  std::int64_t settle = 0;
   const std::int64_t settle_chunk = 500;
-  while (settle < spec.max_settle_steps) {
-    advance(w, settle_chunk, "settle");
-    settle += settle_chunk;
-    if (progress) progress("grow", spec.growth_steps + settle, spec.growth_steps + spec.max_settle_steps);
-    // At rest: balanced forces among touching bodies, and (since a cloud in
-    // free fall has no contacts and so no unbalance) no motion to speak of.
+  // Kinetic energy below settle_kinetic_ratio x weight x d50.
+  const auto still = [&] {
     double ke = 0, mgd = 0;
     for (std::uint32_t i = 0; i < w.body_count(); ++i) {
       ke += 0.5 * w.mass(i) * w.velocity(i).squaredNorm();
       mgd += w.mass(i) * spec.gravity * out.d50;
     }
-    if (w.contact_count() > 0 && w.unbalanced_force_ratio() < spec.settle_unbalanced_ratio &&
-        ke < spec.settle_kinetic_ratio * mgd)
-      break;
+    return ke < spec.settle_kinetic_ratio * mgd;
+  };
+  // Relaxation at the growth's friction: the grown grains slide into the
+  // dense packing before the friction is restored (no unbalance criterion:
+  // a frictionless packing is floppy and need not come to rest).
+  std::int64_t relax = 0;
+  if (relax_cap > 0) {
+    set_dt(w, choose_dt(w, spec));
+    while (relax < relax_cap) {
+      advance(w, settle_chunk, "relax");
+      relax += settle_chunk;
+      if (progress) progress("grow", spec.growth_steps + relax, total);
+      if (w.contact_count() > 0 && still()) break;
+    }
   }
-  out.growth_steps = spec.growth_steps + settle;
+  set_friction(spec.material.friction);
+  out.dt = choose_dt(w, spec, &out.dt_limit);
+  set_dt(w, out.dt);
+  std::int64_t settle = 0;
+  while (settle < spec.max_settle_steps) {
+    advance(w, settle_chunk, "settle");
+    settle += settle_chunk;
+    if (progress) progress("grow", spec.growth_steps + relax_cap + settle, total);
+    // At rest: balanced forces among touching bodies, and (since a cloud in
+    // free fall has no contacts and so no unbalance) no motion to speak of.
+    if (w.contact_count() > 0 && w.unbalanced_force_ratio() < spec.settle_unbalanced_ratio && still()) break;
+  }
+  out.growth_steps = spec.growth_steps + relax + settle;
   out.growth_unbalanced_ratio = w.unbalanced_force_ratio();
   out.height = sample_top(w);
   out.void_ratio = box.length * box.width * out.height / out.solid_volume - 1;

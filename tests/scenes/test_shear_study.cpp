@@ -106,6 +106,32 @@ TEST(Preparation, FrictionlessGrowthPacksDenserAndRestoresTheFriction) {
   EXPECT_LT(smooth.void_ratio, rough.void_ratio);
 }
 
+// The grains reach full size at the growth's last step, still moving: with
+// growth.relax_steps they go on at the growth's friction before it is
+// restored, and settle lower (denser) than when the friction is restored at
+// once; the steps taken count in growth_steps.
+TEST(Preparation, RelaxingAtTheGrowthFrictionPacksDenser) {
+  ShearTestSpec spec = tiny_spec(library_file(Representation::sphere), {100});
+  const ParticleLibrary lib = read_library_file(spec.library_path);
+  spec.placement_height_factor = 1.2;  // grown in the box
+  spec.growth_steps = 4000;
+  spec.growth_friction = 0;
+  spec.relax_steps = 0;
+  const PreparedSample at_once = prepare_sample(spec, lib, {});
+  spec.relax_steps = 20000;
+  const PreparedSample relaxed = prepare_sample(spec, lib, {});
+  EXPECT_LT(relaxed.void_ratio, at_once.void_ratio);
+  EXPECT_GT(relaxed.growth_steps, spec.growth_steps + 500);  // at least one relaxation chunk
+  EXPECT_EQ(relaxed.world.settings().laws.material.friction, spec.material.friction);
+  // Nothing to relax at the material's friction: the same packing as without.
+  spec.growth_friction.reset();
+  const PreparedSample rough = prepare_sample(spec, lib, {});
+  spec.relax_steps = 0;
+  const PreparedSample rough0 = prepare_sample(spec, lib, {});
+  EXPECT_EQ(rough.void_ratio, rough0.void_ratio);
+  EXPECT_EQ(rough.growth_steps, rough0.growth_steps);
+}
+
 TEST(ShearRun, WritesEveryOutputAndRefusesToOverwrite) {
   ShearTestSpec spec = tiny_spec(library_file(Representation::sphere), {50, 100});
   spec.vtk_every = 1000;

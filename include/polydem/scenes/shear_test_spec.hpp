@@ -80,6 +80,13 @@ struct ShearTestSpec {
   /// material's (no lowering); 0: the densest packing radius expansion
   /// reaches (PFC practice).
   std::optional<double> growth_friction;
+  /// Steps the grown packing may take at growth.friction before the
+  /// material's friction is restored (growth.relax_steps): the grains reach
+  /// full size only at the growth's last step, still moving, and restoring
+  /// the friction then locks them where they are. Ends early once the
+  /// kinetic energy is below settle_kinetic_ratio x weight x d50. 0: none;
+  /// nothing to relax when growth.friction is the material's.
+  int relax_steps = 0;
 
   // Loading and shearing (stages 3-4).
   /// PFC servo gain factor: G = alpha A / (k dt), k the plate contacts'
