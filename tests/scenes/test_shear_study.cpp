@@ -121,8 +121,16 @@ TEST(Preparation, RelaxingAtTheGrowthFrictionPacksDenser) {
   spec.relax_steps = 20000;
   const PreparedSample relaxed = prepare_sample(spec, lib, {});
   EXPECT_LT(relaxed.void_ratio, at_once.void_ratio);
-  EXPECT_GT(relaxed.growth_steps, spec.growth_steps + 500);  // at least one relaxation chunk
   EXPECT_EQ(relaxed.world.settings().laws.material.friction, spec.material.friction);
+  // The relaxation's steps count: with the settling capped at one 500-step
+  // chunk, only counted relaxation steps take growth_steps past growth + 500.
+  spec.max_settle_steps = 500;
+  spec.relax_steps = 0;
+  const PreparedSample capped0 = prepare_sample(spec, lib, {});
+  spec.relax_steps = 20000;
+  const PreparedSample capped = prepare_sample(spec, lib, {});
+  EXPECT_LE(capped0.growth_steps, spec.growth_steps + 500);
+  EXPECT_GT(capped.growth_steps, spec.growth_steps + 500);
   // Nothing to relax at the material's friction: the same packing as without.
   spec.growth_friction.reset();
   const PreparedSample rough = prepare_sample(spec, lib, {});
