@@ -32,26 +32,9 @@
 #include <cmath>
 #include <limits>
 
-#include "polydem/contact/point_reduction.hpp"
-#include "polydem/contact/sphere_contacts.hpp"
-#include "polydem/contact/volume_law.hpp"
-#include "polydem/contact/wall_contact.hpp"
 #include "world_impl.hpp"
 
 namespace polydem {
-
-ConvexShape ThreadScratch::unit_box() {
-  ConvexShape b;
-  for (int i = 0; i < 8; ++i) b.vertices.emplace_back(i & 1 ? 1.0 : -1.0, i & 2 ? 1.0 : -1.0, i & 4 ? 1.0 : -1.0);
-  const std::uint32_t faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-  b.face_offsets = {0};
-  for (const auto& f : faces) {
-    for (std::uint32_t v : f) b.face_vertices.push_back(v);
-    b.face_offsets.push_back(static_cast<std::uint32_t>(b.face_vertices.size()));
-  }
-  b.finalize();
-  return b;
-}
 
 namespace {
 
@@ -288,38 +271,6 @@ void apply_law(PairSlot& s, Candidate* cand, int nc, Sharing sharing, const LawP
   s.elastic_n = volume_energy >= 0 ? volume_energy : en;
 }
 
-/// Keeps the deepest kMaxPoints of a growing candidate list (clump members).
-void add_deepest(Candidate* cand, int& nc, const Candidate& c) {
-  if (nc < PairSlot::kMaxPoints) {
-    cand[nc++] = c;
-    return;
-  }
-  int shallow = 0;
-  for (int i = 1; i < nc; ++i) if (cand[i].depth < cand[shallow].depth) shallow = i;
-  if (cand[shallow].depth < c.depth) cand[shallow] = c;
-}
-
-/// The pair's volume law (see LawSettings): with a user reference area, a
-/// flat face of that area (VolumeLaw::matching); else by volume_calibration,
-/// the smaller largest face `area_ref` or the equivalent sphere pair of the
-/// contact radii rc1, rc2 (rc2 = infinity for a wall), at d_ref (default 1 %
-/// of the smaller bounding radius r_min).
-VolumeLaw pair_volume_law(const LawSettings& law, double kn, double area_ref, double rc1, double rc2, double r_min) {
-  const double d = law.volume_reference_depth > 0 ? law.volume_reference_depth : 0.01 * r_min;
-  if (law.volume_reference_area > 0) return VolumeLaw::matching(kn, law.volume_reference_area, law.volume_exponent, d);
-  if (law.volume_calibration == VolumeCalibration::sphere_pair)
-    return VolumeLaw::matching_spheres(kn, rc1, rc2, d, law.volume_exponent);
-  return VolumeLaw::matching(kn, area_ref, law.volume_exponent, d);
-}
-/// The contact's normal stiffness at fixed S, (p - 1) c V^(p-2) |S|^2: a flat
-/// contact's dF/dd (VolumeLaw::stiffness); the dashpot and the tangential
-/// spring use it. p = 1 has none (a flat contact's force c A does not change
-/// with depth): then the secant stiffness |F| / depth.
-double flat_stiffness(const VolumeLaw& vl, const VolumeContact& vc, double depth) {
-  const double k = vl.stiffness(vc.volume, vc.area);
-  return k > 0 ? k : vc.force.norm() / depth;
-}
-
 /// The volume law's single point: its tangential stiffness follows the
 /// contact's current normal stiffness, ks = k / kn_ks. A spring found again
 /// keeps its force when ks changes (u scaled by ks_old / ks); its stored
@@ -336,75 +287,67 @@ void restiffen_volume_spring(PairSlot& s, double ks) {
   ps.ks = ks;
 }
 
-/// A manifold's points for the law: the four kept ones with positive depth
-/// as candidates (tangential history; no point below the reference face: the
-/// contact's witness point). With `ts`, a clipped manifold's every kept point
-/// with positive depth too, in ts->law_points (*all, *na: the normal law's
-/// points, see World::Impl::compute_wall).
-void take_manifold(const ContactManifold& man, const ConvexContact& cc, double depth, Candidate* cand, int& nc,
-                   ThreadScratch* ts = nullptr, Candidate** all = nullptr, int* na = nullptr) {
-  const Candidate single{0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, depth, 0, 1, kSingleFeature};
-  for (int i = 0; i < man.count; ++i) {
-    const ManifoldPoint& mp = man.points[i];
-    if (mp.depth > 0) cand[nc++] = {mp.position, man.reference_normal, mp.direction, mp.depth, 0, 1, mp.feature};
-  }
-  if (nc == 0) {
-    cand[nc++] = single;
-    return;
-  }
-  if (ts && man.clipped && man.kept > nc) {
-    std::vector<Candidate>& pts = ts->law_points;
-    pts.clear();
-    for (int i = 0; i < man.kept; ++i) {
-      const ManifoldPoint& mp = ts->contact.manifold_points[static_cast<std::size_t>(i)];
-      if (mp.depth > 0) pts.push_back({mp.position, man.reference_normal, mp.direction, mp.depth, 0, 1, mp.feature});
-    }
-    *all = pts.data(), *na = static_cast<int>(pts.size());
-  }
-  if (!man.clipped) return;
-  // A clip whose energy depth, the smooth maximum (sum d_i^q)^(1/q) of its
-  // points, is below the contact's depth has missed the deepest feature (the
-  // normal lies in an edge's normal cone within the alignment of a face, and
-  // the other body's deepest vertex is beyond that face's sides): the single
-  // point takes over. Its energy 1/2 kn d^2 equals the clip's where the two
-  // meet, so the switch is continuous in energy (1e-6: the clip and the
-  // narrowphase agree on one vertex's depth only to their rounding).
-  const Candidate* ep = all && *all ? *all : cand;
-  const int en = all && *all ? *na : nc;
-  double dm = 0, sum = 0;
-  for (int i = 0; i < en; ++i) dm = std::max(dm, ep[i].depth);
-  for (int i = 0; i < en; ++i) {
-    const double r = ep[i].depth / dm, r2 = r * r, r4 = r2 * r2;
-    sum += r4 * r4;  // r^q, q = 8
-  }
-  if (dm * std::sqrt(std::sqrt(std::sqrt(sum))) >= (1 - 1e-6) * depth) return;
-  nc = 0;
-  cand[nc++] = single;
-  if (all) *all = nullptr, *na = 0;
+}  // namespace
+
+namespace {
+
+/// The contact table's query for one slot: the law's geometry and settings
+/// (set once per step in the thread's scratch, World::Impl::prepare_query),
+/// the slot's memory and the stiffness the volume law matches.
+ContactQuery& slot_query(ThreadScratch& ts, double kn, PairSlot& s, PersistentManifold* hold) {
+  ContactQuery& q = ts.query;
+  q.volume.kn = kn;
+  q.cache = &s.cache;
+  q.hold = hold;
+  return q;
 }
 
-/// The slot's held manifold at poses pa, pb (persistent_manifold.hpp) as the
-/// law's candidates, its points with positive depth; false (nothing taken)
-/// when no clip is held, the motion since it exceeds its tolerance, a vertex
-/// of `incident` (the incident body's shape; null: not checked) is deeper
-/// than the held points or no point is below the reference face: then the
-/// caller queries and clips.
-bool take_held(PairSlot& s, PersistentManifold& hold, const ConvexShape* incident, const Pose& pa, const Pose& pb,
-               double scale_a, double scale_b, double reach_b, Candidate* cand, int& nc, double& depth) {
-  ContactManifold man;
-  if (!update_held_manifold(hold, incident, pa, pb, scale_a, scale_b, reach_b, man)) return false;
-  for (int i = 0; i < man.count; ++i) {
-    const ManifoldPoint& mp = man.points[i];
-    if (mp.depth > 0) {
-      cand[nc++] = {mp.position, man.reference_normal, mp.direction, mp.depth, 0, 1, mp.feature};
-      depth = std::max(depth, mp.depth);
-    }
-  }
-  s.from_hold = nc > 0;
-  return s.from_hold;
+/// The slot's narrowphase flags and depth from this step's points.
+void take_points(PairSlot& s, const ContactPoints& cp) {
+  s.queried = cp.queried, s.from_cache = cp.from_cache, s.from_hold = cp.from_hold;
+  s.depth = cp.depth;
+  if (cp.count > 0) s.normal = cp.point[0].n;
+  s.couple = cp.couple;
 }
 
 }  // namespace
+
+void World::Impl::prepare_query(ThreadScratch& ts) const {
+  const auto& law = settings.laws;
+  ContactQuery& q = ts.query;
+  q.geometry = law.law == ContactLaw::volume  ? PointGeometry::overlap
+               : law.law == ContactLaw::point ? PointGeometry::witness
+                                              : PointGeometry::manifold;
+  q.narrowphase = &settings.narrowphase;
+  q.manifold = &settings.manifold;
+  q.volume.exponent = law.volume_exponent;
+  q.volume.reference_area = law.volume_reference_area;
+  q.volume.reference_depth = law.volume_reference_depth;
+  q.volume.sphere_pair = law.volume_calibration == VolumeCalibration::sphere_pair;
+  q.workspace = &ts.contact;
+  q.all_points = &ts.law_points;
+  q.wall_box = &ts.wall_box;
+}
+
+ContactSide World::Impl::contact_side(std::uint32_t body, bool volume) const {
+  ContactSide side;
+  side.kind = shape_kind[body];
+  side.centre = &x[body];
+  side.rotation = &rot[body];
+  side.radius = radius[body];
+  side.scale = scale[body];
+  if (side.kind == ShapeKind::polyhedron) {
+    side.shape = &body_shape(body);
+    if (volume) {
+      side.max_face_area = max_face_area[shape_index[body]] * scale[body] * scale[body];
+      side.contact_radius = contact_radius_of(body);
+    }
+  } else if (side.kind == ShapeKind::clump) {
+    side.members = &members[shape_index[body]];
+    side.member_count = member_count[body];
+  }
+  return side;
+}
 
 void World::Impl::compute_pair(PairSlot& s, PersistentManifold* hold_state, ThreadScratch& ts) const {
   const std::uint32_t a = s.a, b = s.b;
@@ -433,167 +376,30 @@ void World::Impl::compute_pair(PairSlot& s, PersistentManifold* hold_state, Thre
   const double meff = free_a && free_b ? ma * mb / (ma + mb) : free_a ? ma : mb;
   lp.c = 2 * zeta * std::sqrt(meff * lp.kn);
 
-  Candidate cand[PairSlot::kMaxPoints];
-  int nc = 0;
-  double contact_depth = 0;
-  Sharing sharing = Sharing::independent;
-  const ShapeKind ka = shape_kind[a], kb = shape_kind[b];
-
-  auto add_sphere_contact = [&](const SphereContact& sc, std::uint64_t feature) {
-    if (sc.distance >= 0) return;
-    const double dep = -sc.distance;
-    add_deepest(cand, nc, {0.5 * (sc.point_a + sc.point_b), sc.normal, sc.normal, dep, 0, 1, feature});
-    contact_depth = std::max(contact_depth, dep);
-  };
-  auto member_centre = [&](std::uint32_t body, std::uint32_t k) {
-    return Vec3(x[body] + rot[body] * (members[shape_index[body] + k].centre * scale[body]));
-  };
-  auto member_radius = [&](std::uint32_t body, std::uint32_t k) { return members[shape_index[body] + k].radius * scale[body]; };
-  // Spheres of body `body` as (centre, radius) list.
-  auto sphere_count = [&](std::uint32_t body) -> std::uint32_t {
-    return shape_kind[body] == ShapeKind::clump ? member_count[body] : 1;
-  };
-  auto sphere_at = [&](std::uint32_t body, std::uint32_t k, Vec3& c, double& r) {
-    if (shape_kind[body] == ShapeKind::clump) c = member_centre(body, k), r = member_radius(body, k);
-    else c = x[body], r = radius[body];
-  };
-
-  double volume_energy = -1;  // >= 0: the volume law's stored energy replaces the points' energy
+  ContactQuery& q = slot_query(ts, lp.kn, s, hold_state);
+  const bool volume = q.geometry == PointGeometry::overlap;
+  ContactPoints cp;
+  pair_contact_points(contact_side(a, volume), contact_side(b, volume), q, cp);
+  take_points(s, cp);
   double volume_ks = 0;
-  if (ka == ShapeKind::polyhedron && kb == ShapeKind::polyhedron) {
-    const ConvexShape& sa = body_shape(a);
-    const ConvexShape& sb = body_shape(b);
-    const Pose pa{rot[a], x[a]}, pb{rot[b], x[b]};
-    // A held manifold (persistent_manifold.hpp) while the bodies have barely
-    // moved since its clip: no query, no clip.
-    const double hold = hold_state ? settings.manifold.hold_fraction : 0;  // of the depth at the query
-    bool held = law.law == ContactLaw::manifold && hold > 0 &&
-                take_held(s, *hold_state, hold_state->reference_on_a ? &sb : &sa, pa, pb, scale[a], scale[b],
-                          radius[b], cand, nc, contact_depth);
-    // a held single point: the cached feature's depth, without the certificate
-    ConvexContact fc;
-    if (!held && law.law == ContactLaw::manifold && hold > 0 &&
-        single_held_within(*hold_state, pa, pb, scale[a], scale[b], radius[b]) &&
-        feature_contact(sa, pa, sb, pb, s.cache, fc, settings.narrowphase) && fc.distance < 0) {
-      contact_depth = -fc.distance;
-      cand[nc++] = {0.5 * (fc.point_a + fc.point_b), fc.normal, fc.normal, contact_depth, 0, 1, kSingleFeature};
-      held = s.from_hold = true;
-    }
-    if (held) sharing = Sharing::shared;
-    const ConvexContact cc = held ? ConvexContact{} : collide(sa, pa, sb, pb, s.cache, ts.contact, settings.narrowphase);
-    if (!held) {
-      s.queried = true, s.from_cache = cc.from_cache;
-      if (hold_state) hold_state->clear();
-    }
-    const bool overlapping = cc.status == ContactStatus::penetrating || cc.status == ContactStatus::failed;
-    if (!held && overlapping && cc.distance < 0) {
-      contact_depth = -cc.distance;
-      if (law.law == ContactLaw::volume) {
-        // GJK/EPA (warm) only decides whether the exact overlap is worth computing.
-        const double area_ref = std::min(max_face_area[shape_index[a]] * scale[a] * scale[a],
-                                         max_face_area[shape_index[b]] * scale[b] * scale[b]);
-        const VolumeLaw vl = pair_volume_law(law, lp.kn, area_ref, contact_radius_of(a), contact_radius_of(b),
-                                             std::min(radius[a], radius[b]));
-        const VolumeContact vc = volume_contact(sa, pa, sb, pb, vl, ts.contact);
-        if (vc.active && vc.area > 0) {
-          const double k = flat_stiffness(vl, vc, contact_depth);
-          lp.c = 2 * zeta * std::sqrt(meff * k);
-          volume_ks = k / law.material.kn_ks;
-          cand[nc++] = {vc.point, vc.normal, vc.normal, contact_depth, vc.force.norm(), 1.0, kSingleFeature};
-          volume_energy = vc.energy;
-          s.couple = vc.couple;
-        }
-      } else if (law.law == ContactLaw::point) {
-        cand[nc++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, contact_depth, 0, 1, kSingleFeature};
-      } else {
-        const ContactManifold man = contact_manifold(sa, pa, sb, pb, cc, s.cache, ts.contact, settings.manifold);
-        sharing = Sharing::shared;
-        take_manifold(man, cc, contact_depth, cand, nc);
-        if (hold > 0 && nc > 0 && cand[0].feature != kSingleFeature)
-          hold_manifold(man, sa, pa, sb, pb, pa, scale[a], scale[b], hold * contact_depth, *hold_state);
-        else if (hold > 0 && nc == 1 && cc.from_cache)  // its feature certified this step
-          hold_single(pa, pb, scale[a], scale[b], hold * contact_depth, *hold_state);
-      }
-    }
-  } else if (ka == ShapeKind::polyhedron || kb == ShapeKind::polyhedron) {
-    const bool poly_a = ka == ShapeKind::polyhedron;
-    const std::uint32_t pb = poly_a ? a : b, sbody = poly_a ? b : a;
-    const ConvexShape& shp = body_shape(pb);
-    const Pose pose{rot[pb], x[pb]};
-    for (std::uint32_t k = 0; k < sphere_count(sbody); ++k) {
-      Vec3 c;
-      double r;
-      sphere_at(sbody, k, c, r);
-      if ((c - x[pb]).squaredNorm() > (r + radius[pb]) * (r + radius[pb])) continue;
-      SphereContact sc = polyhedron_sphere(shp, pose, c, r);
-      if (!poly_a) sc.normal = -sc.normal, std::swap(sc.point_a, sc.point_b);
-      add_sphere_contact(sc, k);
-    }
-  } else {
-    // Sphere and clump pairs. Only a member that reaches the other body's
-    // bounding sphere can touch one of its members: farther than r_i + R from
-    // the other's centre means farther than r_i + r_j from every member j
-    // (the margin covers the rounding of R). The members that remain keep
-    // their order, so the contacts are those of the all-pairs loop.
-    constexpr std::uint32_t kMaxMembers = 256;  // larger clumps take the all-pairs loop
-    struct Near {
-      std::array<Vec3, kMaxMembers> centre;
-      std::array<double, kMaxMembers> radius;
-      std::array<std::uint32_t, kMaxMembers> index;
-      std::uint32_t count = 0;
-    };
-    const auto near = [&](std::uint32_t body, std::uint32_t other, Near& out) {
-      out.count = 0;
-      const std::uint32_t n = sphere_count(body);
-      const bool filter = n > 1;
-      for (std::uint32_t k = 0; k < n; ++k) {
-        Vec3 c;
-        double r;
-        sphere_at(body, k, c, r);
-        const double reach = (r + radius[other]) * (1 + 1e-9);
-        if (filter && (c - x[other]).squaredNorm() > reach * reach) continue;
-        out.centre[out.count] = c, out.radius[out.count] = r, out.index[out.count] = k;
-        ++out.count;
-      }
-    };
-    if (sphere_count(a) <= kMaxMembers && sphere_count(b) <= kMaxMembers) {
-      Near na, nb;  // on the stack: ~18 kB
-      near(a, b, na);
-      near(b, a, nb);
-      for (std::uint32_t i = 0; i < na.count; ++i)
-        for (std::uint32_t j = 0; j < nb.count; ++j)
-          add_sphere_contact(sphere_sphere(na.centre[i], na.radius[i], nb.centre[j], nb.radius[j]),
-                             na.index[i] * 65536u + nb.index[j]);
-    } else {
-      const std::uint32_t na = sphere_count(a), nb = sphere_count(b);
-      for (std::uint32_t i = 0; i < na; ++i) {
-        Vec3 ca;
-        double ra;
-        sphere_at(a, i, ca, ra);
-        for (std::uint32_t j = 0; j < nb; ++j) {
-          Vec3 cb;
-          double rb;
-          sphere_at(b, j, cb, rb);
-          add_sphere_contact(sphere_sphere(ca, ra, cb, rb), i * 65536u + j);
-        }
-      }
-    }
+  if (cp.volume_energy >= 0) {
+    lp.c = 2 * zeta * std::sqrt(meff * cp.volume_stiffness);
+    volume_ks = cp.volume_stiffness / law.material.kn_ks;
   }
-
-  s.depth = contact_depth;
-  if (nc > 0) s.normal = cand[0].n;
   const Kin A{x[a], v[a], omega[a]}, B{x[b], v[b], omega[b]};
-  apply_law(s, cand, nc, sharing, lp, A, B, volume_energy, volume_ks);
+  const int nc = cp.count;
+  apply_law(s, cp.point, nc, cp.shared ? Sharing::shared : Sharing::independent, lp, A, B, cp.volume_energy,
+            volume_ks);
   if (nc == 0) {
     if (hold_state) hold_state->clear();
     return;
   }
-  if (volume_energy >= 0) {
+  if (cp.volume_energy >= 0) {
     s.torque_b += s.couple;
     s.torque_a -= s.couple;
   }
   // Rolling resistance (sphere pairs only).
-  if (law.rolling_friction > 0 && ka == ShapeKind::sphere && kb == ShapeKind::sphere) {
+  if (law.rolling_friction > 0 && shape_kind[a] == ShapeKind::sphere && shape_kind[b] == ShapeKind::sphere) {
     const Vec3 n = s.normal;
     Vec3 wr = omega[b] - omega[a];
     wr -= n * n.dot(wr);
@@ -622,225 +428,25 @@ void World::Impl::compute_wall(PairSlot& s, PersistentManifold* hold_state, Thre
   lp.mu = w.friction;
   lp.dt = dt_used;
   lp.c = 2 * zeta * std::sqrt(lp.kn / inv_mass[b]);
-  const Vec3& n = w.normal;  // from the wall (a) into the free space, towards the body (b)
-  const double h = n.dot(x[b] - w.centre);
-  const bool rect = w.shape == WallShape::rectangle;
+  WallSolid solid;
+  solid.centre = w.centre, solid.n = w.normal, solid.u = w.u, solid.v = w.v;
+  solid.half_u = w.half_u, solid.half_v = w.half_v, solid.thickness = w.thickness;
+  solid.rectangle = w.shape == WallShape::rectangle;
+  ContactQuery& q = slot_query(ts, lp.kn, s, hold_state);
+  ContactPoints cp;
+  wall_contact_points(solid, contact_side(b, q.geometry == PointGeometry::overlap), q, cp);
+  take_points(s, cp);
+  double volume_ks = 0;
+  if (cp.volume_energy >= 0) {
+    lp.c = 2 * zeta * std::sqrt(cp.volume_stiffness / inv_mass[b]);
+    volume_ks = cp.volume_stiffness / law.material.kn_ks;
+  }
   const Kin A{w.centre, w.velocity, Vec3::Zero()}, B{x[b], v[b], omega[b]};
-  Candidate cand[PairSlot::kMaxPoints];
-  int nc = 0;
-  Candidate* all = nullptr;  // the normal law's points when they are more than the candidates
-  int na = 0;
-  double contact_depth = 0;
-  double volume_energy = -1, volume_ks = 0;
-  Sharing sharing = Sharing::independent;
-  auto finish = [&] {
-    s.depth = contact_depth;
-    if (nc > 0) s.normal = cand[0].n;
-    apply_law(s, cand, nc, sharing, lp, A, B, volume_energy, volume_ks, all, na);
-    if (nc > 0 && volume_energy >= 0) s.torque_b += s.couple;
-    if (nc == 0 && hold_state) hold_state->clear();
-  };
-  if (h > radius[b]) {  // beyond the wall's face plane, for every solid
-    finish();
-    return;
-  }
-  // The rectangle's box solid in wall coordinates (u, v, n; origin at the
-  // rectangle's centre): [-hu, hu] x [-hv, hv] x [-t, 0]. For a body of
-  // bounding radius R at (cu, cv, h), only the part within R of its centre
-  // matters: the box is cut to the window [c - R - margin, c + R + margin] in
-  // u and v, whose cut faces the body cannot reach, and whose real edges are
-  // the rectangle's.
-  const double rb_ = radius[b];
-  const double thick = w.thickness > 0 ? w.thickness : 4 * rb_;
-  const Vec3 rel = x[b] - w.centre;
-  const double cu = rel.dot(w.u), cv = rel.dot(w.v);
-  const double margin = 0.5 * rb_;
-  // A body whose bounding sphere lies over the rectangle, inside its edges,
-  // can meet only its face: the half-space of the face is then the box solid
-  // exactly, and the polyhedron meets it as it meets a plane wall (every
-  // vertex below the face, no clip whose faces change; below). The box
-  // solid's clip serves only within R of the edges. (The tighter test of the
-  // sphere's cap below the face's plane switches between the two as the
-  // depth changes: on tiny.toml, six seeds at 100 kPa, its energy errors
-  // were twice the bounding sphere's.)
-  const bool over_face = rect && std::abs(cu) + rb_ <= w.half_u && std::abs(cv) + rb_ <= w.half_v;
-  // A polyhedron against the face's plane (a plane wall, or a rectangle over
-  // its face): nothing is held, and its lowest vertex, by hill climbing from
-  // last step's (kept in hint_b over a rectangle, where the box query keeps the
-  // body's), decides whether it reaches the plane before anything else is
-  // computed.
-  auto lowest_vertex = [&](const ConvexShape& shp) {
-    if (hold_state) hold_state->clear();
-    std::uint32_t& hint = rect ? s.cache.hint_b : s.cache.hint_a;
-    hint = shp.support(-(rot[b].transpose() * n), hint < shp.vertex_count() ? hint : 0);
-    return hint;
-  };
-  const double u0 = std::max(-w.half_u, cu - rb_ - margin), u1 = std::min(w.half_u, cu + rb_ + margin);
-  const double v0 = std::max(-w.half_v, cv - rb_ - margin), v1 = std::min(w.half_v, cv + rb_ + margin);
-  if (rect && (u0 >= u1 || v0 >= v1 || h < -thick - rb_)) {
-    finish();
-    return;
-  }
-  Mat3 wall_rot;
-  wall_rot.col(0) = w.u, wall_rot.col(1) = w.v, wall_rot.col(2) = n;
-  const Vec3 half(0.5 * (u1 - u0), 0.5 * (v1 - v0), 0.5 * thick);
-  const Pose box_pose{wall_rot, w.centre + 0.5 * (u0 + u1) * w.u + 0.5 * (v0 + v1) * w.v - half.z() * n};
-  auto sphere_wall = [&](const Vec3& c, double r, std::uint64_t feature) {
-    Vec3 nn = n;
-    double dep;
-    Vec3 q;  // the solid's point nearest c (its surface point where c is inside)
-    if (rect) {
-      // closest point of the whole box [-hu, hu] x [-hv, hv] x [-t, 0]
-      const Vec3 rr = c - w.centre;
-      const Vec3 lc(rr.dot(w.u), rr.dot(w.v), rr.dot(n));
-      const Vec3 lo(-w.half_u, -w.half_v, -thick), hi(w.half_u, w.half_v, 0);
-      const Vec3 cl = lc.cwiseMax(lo).cwiseMin(hi);
-      if (cl != lc) {
-        const Vec3 dq = wall_rot * (lc - cl);
-        const double dist = dq.norm();
-        if (dist >= r) return;
-        nn = dq / dist, dep = r - dist;
-        q = w.centre + wall_rot * cl;
-      } else {
-        // inside the solid: out through the nearest face
-        int axis = 2, side = 1;
-        double best = hi.z() - lc.z();
-        for (int k = 0; k < 3; ++k) {
-          if (hi[k] - lc[k] < best) best = hi[k] - lc[k], axis = k, side = 1;
-          if (lc[k] - lo[k] < best) best = lc[k] - lo[k], axis = k, side = -1;
-        }
-        nn = side * wall_rot.col(axis);
-        dep = r + best;
-        q = c - best * nn;
-      }
-    } else {
-      const double hc = n.dot(c - w.centre);
-      if (hc >= r) return;
-      dep = r - hc;
-      q = c - hc * n;
-    }
-    add_deepest(cand, nc, {q, nn, nn, dep, 0, 1, feature});
-    contact_depth = std::max(contact_depth, dep);
-  };
-
-  if (shape_kind[b] == ShapeKind::sphere) {
-    sphere_wall(x[b], radius[b], 0);
-  } else if (shape_kind[b] == ShapeKind::clump) {
-    for (std::uint32_t k = 0; k < member_count[b]; ++k) {
-      const auto& m = members[shape_index[b] + k];
-      sphere_wall(x[b] + rot[b] * (m.centre * scale[b]), m.radius * scale[b], k);
-    }
-  } else if (rect && !over_face) {
-    // A polyhedron against the box: the body-body path.
-    ConvexShape& box = ts.wall_box;
-    for (std::size_t i = 0; i < box.vertices.size(); ++i) box.vertices[i] = box.vertices[i].cwiseSign().cwiseProduct(half);
-    for (std::size_t f = 0; f < 6; ++f) box.face_planes[f].offset = half[static_cast<int>(f / 2)];
-    box.bounding_radius = half.norm();
-    const ConvexShape& shp = body_shape(b);
-    const Pose pose{rot[b], x[b]};
-    // A held manifold (persistent_manifold.hpp), in the wall's own frame: the
-    // box's face and its real edges are fixed there (the window's cut faces,
-    // which move with the body, are out of its reach). Held only while the
-    // clip's four points are all its points (no separate energy points).
-    const Pose wall_pose{wall_rot, w.centre};
-    const double hold = hold_state ? settings.manifold.hold_fraction : 0;  // of the depth at the query
-    const bool held = law.law == ContactLaw::manifold && hold > 0 &&
-                      take_held(s, *hold_state, hold_state->reference_on_a ? &shp : nullptr, wall_pose, pose, 1,
-                                scale[b], radius[b], cand, nc, contact_depth);
-    if (held) sharing = Sharing::shared;
-    const ConvexContact cc = held ? ConvexContact{} : collide(box, box_pose, shp, pose, s.cache, ts.contact, settings.narrowphase);
-    if (!held) {
-      s.queried = true, s.from_cache = cc.from_cache;
-      if (hold_state) hold_state->clear();
-    }
-    const bool overlapping = cc.status == ContactStatus::penetrating || cc.status == ContactStatus::failed;
-    if (!held && overlapping && cc.distance < 0) {
-      contact_depth = -cc.distance;
-      if (law.law == ContactLaw::volume) {
-        const double area_ref = max_face_area[shape_index[b]] * scale[b] * scale[b];
-        const VolumeLaw vl = pair_volume_law(law, lp.kn, area_ref, contact_radius_of(b),
-                                             std::numeric_limits<double>::infinity(), radius[b]);
-        const VolumeContact vc = volume_contact(box, box_pose, shp, pose, vl, ts.contact);
-        if (vc.active && vc.area > 0) {
-          const double k = flat_stiffness(vl, vc, contact_depth);
-          lp.c = 2 * zeta * std::sqrt(k / inv_mass[b]);
-          volume_ks = k / law.material.kn_ks;
-          cand[nc++] = {vc.point, vc.normal, vc.normal, contact_depth, vc.force.norm(), 1.0, kSingleFeature};
-          volume_energy = vc.energy;
-          s.couple = vc.couple;
-        }
-      } else if (law.law == ContactLaw::point) {
-        cand[nc++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, contact_depth, 0, 1, kSingleFeature};
-      } else {
-        const ContactManifold man = contact_manifold(box, box_pose, shp, pose, cc, s.cache, ts.contact, settings.manifold);
-        sharing = Sharing::shared;
-        take_manifold(man, cc, contact_depth, cand, nc, &ts, &all, &na);
-        if (hold > 0 && nc > 0 && !all && man.kept == man.count && cand[0].feature != kSingleFeature)
-          hold_manifold(man, box, box_pose, shp, pose, wall_pose, 1, scale[b], hold * contact_depth, *hold_state);
-      }
-    }
-  } else if (law.law == ContactLaw::volume) {
-    const Plane plane{n, n.dot(w.centre)};  // the half-space n . x <= n . c
-    const ConvexShape& shp = body_shape(b);
-    const Pose pose{rot[b], x[b]};
-    const std::uint32_t lo = lowest_vertex(shp);
-    const double dep = plane.offset - n.dot(pose.to_world(shp.vertices[lo]));
-    if (dep > 0) {
-      const double area_ref = max_face_area[shape_index[b]] * scale[b] * scale[b];
-      const VolumeLaw vl = pair_volume_law(law, lp.kn, area_ref, contact_radius_of(b),
-                                           std::numeric_limits<double>::infinity(), radius[b]);
-      const VolumeContact vc = volume_wall_contact(shp, pose, plane, vl, ts.contact);
-      if (vc.active && vc.area > 0) {
-        contact_depth = dep;
-        const double k = flat_stiffness(vl, vc, dep);
-        lp.c = 2 * zeta * std::sqrt(k / inv_mass[b]);
-        volume_ks = k / law.material.kn_ks;
-        cand[nc++] = {vc.point, n, n, dep, vc.force.norm(), 1.0, kSingleFeature};
-        volume_energy = vc.energy;
-        s.couple = -vc.couple;  // the body is A of volume_wall_contact
-      }
-    }
-  } else {
-    const Plane plane{n, n.dot(w.centre)};  // the half-space n . x <= n . c
-    const ConvexShape& shp = body_shape(b);
-    const Pose pose{rot[b], x[b]};
-    const std::uint32_t lo = lowest_vertex(shp);
-    const double dlo = plane.offset - n.dot(pose.to_world(shp.vertices[lo]));
-    if (dlo > 0) {
-      contact_depth = dlo;
-      const WallContact wc = wall_vertex_contact(shp, pose, plane, lo);
-      if (law.law == ContactLaw::point) {
-        // The deepest vertex: the gradient of the contact's depth. Where
-        // several vertices tie for it to rounding (a face level with the
-        // wall), their centre: a subgradient, the same for every order of
-        // the vertices.
-        const int nv = std::min(wc.vertex_count, WallContact::kMaxVertices);
-        const double tie = dlo - 1e-12 * radius[b];
-        Vec3 c = Vec3::Zero();
-        int ties = 0;
-        for (int i = 0; i < nv; ++i)
-          if (wc.depths[i] >= tie) c += pose.to_world(shp.vertices[wc.vertices[i]]), ++ties;
-        const Vec3 at = ties > 1 ? Vec3(c / ties) : pose.to_world(shp.vertices[lo]);
-        cand[nc++] = {at, n, n, dlo, 0, 1, kSingleFeature};
-      } else {
-        const int nv = std::min(wc.vertex_count, WallContact::kMaxVertices);
-        Vec3 pos[WallContact::kMaxVertices];
-        double dep[WallContact::kMaxVertices];
-        for (int i = 0; i < nv; ++i) pos[i] = pose.to_world(shp.vertices[wc.vertices[i]]), dep[i] = wc.depths[i];
-        int sel[4];
-        const int k = reduce_to_four(pos, dep, nv, n, sel);
-        sharing = Sharing::shared;
-        for (int i = 0; i < k; ++i) cand[nc++] = {pos[sel[i]], n, n, dep[sel[i]], 0, 1, wc.vertices[sel[i]]};
-        if (nv > k) {
-          std::vector<Candidate>& pts = ts.law_points;
-          pts.clear();
-          for (int i = 0; i < nv; ++i) pts.push_back({pos[i], n, n, dep[i], 0, 1, wc.vertices[i]});
-          all = pts.data(), na = nv;
-        }
-      }
-    }
-  }
-  finish();
+  const int nc = cp.count;
+  apply_law(s, cp.point, nc, cp.shared ? Sharing::shared : Sharing::independent, lp, A, B, cp.volume_energy,
+            volume_ks, cp.all, cp.all_count);
+  if (nc > 0 && cp.volume_energy >= 0) s.torque_b += s.couple;
+  if (nc == 0 && hold_state) hold_state->clear();
 }
 
 }  // namespace polydem

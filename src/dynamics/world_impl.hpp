@@ -8,6 +8,7 @@
 
 #include "polydem/contact/broadphase.hpp"
 #include "polydem/contact/contact_cache.hpp"
+#include "polydem/contact/contact_points.hpp"
 #include "polydem/contact/contact_workspace.hpp"
 #include "polydem/contact/pair_list.hpp"
 #include "polydem/contact/persistent_manifold.hpp"
@@ -78,16 +79,8 @@ struct BroadphaseHolder {
   BroadphaseHolder& operator=(BroadphaseHolder&&) noexcept = default;
 };
 
-/// A point the contact law acts at (contact_forces.cpp).
-struct LawPoint {
-  Vec3 pos;
-  Vec3 n;        ///< contact normal (unit, a to b): dashpot and tangent plane
-  Vec3 dir;      ///< depth gradient: the elastic force on b is elastic * dir
-  double depth;  ///< this point's depth [m]
-  double elastic = 0;  ///< elastic force magnitude [N] (set by the law)
-  double weight = 1;   ///< share of the contact's dashpot
-  std::uint64_t feature;
-};
+/// A point the contact law acts at (contact_points.hpp).
+using LawPoint = ContactPoint;
 
 struct ThreadScratch {
   ContactWorkspace contact;
@@ -97,8 +90,9 @@ struct ThreadScratch {
   /// A rectangle wall's box solid for one wall-body evaluation (8 vertices,
   /// faces -x, +x, -y, +y, -z, +z; +z is the wall's face): its extents are
   /// set per evaluation, its topology never changes.
-  ConvexShape wall_box = unit_box();
-  static ConvexShape unit_box();
+  ConvexShape wall_box = wall_box_shape();
+  /// The contact table's query (World::Impl::prepare_query, then per slot).
+  ContactQuery query;
 };
 
 struct World::Impl {
@@ -193,6 +187,10 @@ struct World::Impl {
   /// holding is off).
   void compute_pair(PairSlot& s, PersistentManifold* hold, ThreadScratch& ts) const;
   void compute_wall(PairSlot& s, PersistentManifold* hold, ThreadScratch& ts) const;
+  /// Sets the thread's contact query from the settings (once per force evaluation).
+  void prepare_query(ThreadScratch& ts) const;
+  /// A body as the contact table sees it (`volume`: with the volume law's inputs).
+  ContactSide contact_side(std::uint32_t body, bool volume) const;
   void integrate_first_half(double h);
   void integrate_second_half(double h);
   void check_limits() const;

@@ -167,6 +167,7 @@ void World::Impl::evaluate_forces() {
   align_holds(wall_slot_holds, wall_slots.size(), holding);
   PersistentManifold* const ph = holding ? slot_holds.data() : nullptr;
   PersistentManifold* const wh = holding ? wall_slot_holds.data() : nullptr;
+  for (auto& sc : scratch) prepare_query(*sc.p);
   parallel_range(threads, slots.size(), 64, [&](std::size_t lo, std::size_t hi, int ts) {
     ThreadScratch& sc = *scratch[ts].p;
     for (std::size_t i = lo; i < hi; ++i) compute_pair(slots[i], ph ? ph + i : nullptr, sc);
