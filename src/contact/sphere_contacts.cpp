@@ -11,7 +11,7 @@ SphereContact sphere_sphere(const Vec3& ca, double ra, const Vec3& cb, double rb
   SphereContact c;
   const Vec3 d = cb - ca;
   const double len = d.norm();
-  c.normal = len > 0 ? Vec3(d / len) : Vec3::UnitX();
+  c.normal = len > 0 ? Vec3(d * (1 / len)) : Vec3::UnitX();
   c.distance = len - ra - rb;
   c.point_a = ca + ra * c.normal;
   c.point_b = cb - rb * c.normal;

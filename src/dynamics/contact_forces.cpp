@@ -132,11 +132,18 @@ double match_points(PairSlot& s, const Candidate* cand, int n, double ks, Sharin
 /// Normal force (elastic along the depth gradient, dashpot along the normal)
 /// of one point; adds it to the slot's totals. Returns the force on b and, in
 /// `fn`, its normal component (the friction cap's load).
-Vec3 apply_normal(PairSlot& s, const Candidate& c, const LawParams& p, const Kin& A, const Kin& B, double& fn) {
+/// The point's lever arms from the two centres and the velocity of b
+/// relative to a there.
+struct PointMotion {
+  Vec3 ra, rb, vrel;
+  PointMotion(const Candidate& c, const Kin& A, const Kin& B)
+      : ra(c.pos - A.x), rb(c.pos - B.x), vrel((B.v + B.w.cross(rb)) - (A.v + A.w.cross(ra))) {}
+};
+
+Vec3 apply_normal(PairSlot& s, const Candidate& c, const LawParams& p, const PointMotion& m, double& fn) {
   const Vec3& n = c.n;
-  const Vec3 ra = c.pos - A.x, rb = c.pos - B.x;
-  const Vec3 vrel = (B.v + B.w.cross(rb)) - (A.v + A.w.cross(ra));
-  const double vn = vrel.dot(n);  // > 0: separating
+  const Vec3 &ra = m.ra, &rb = m.rb;
+  const double vn = m.vrel.dot(n);  // > 0: separating
   // The dashpot may pull briefly at the end of a contact (the linear
   // spring-dashpot whose closed-form duration and restitution hold).
   const double fd = -c.weight * p.c * vn;
@@ -152,11 +159,10 @@ Vec3 apply_normal(PairSlot& s, const Candidate& c, const LawParams& p, const Kin
 
 /// Tangential spring of point i of slot s, capped at `cap`; adds its force to
 /// the slot's totals and fills result i (normal force `fnv`).
-void apply_tangential(PairSlot& s, int i, const Candidate& c, const LawParams& p, const Kin& A, const Kin& B,
-                      double cap, const Vec3& fnv) {
+void apply_tangential(PairSlot& s, int i, const Candidate& c, const LawParams& p, const PointMotion& m, double cap,
+                      const Vec3& fnv) {
   const Vec3& n = c.n;
-  const Vec3 ra = c.pos - A.x, rb = c.pos - B.x;
-  const Vec3 vrel = (B.v + B.w.cross(rb)) - (A.v + A.w.cross(ra));
+  const Vec3 &ra = m.ra, &rb = m.rb, &vrel = m.vrel;
   const double vn = vrel.dot(n);
   PointState& ps = s.points[i];
   Vec3 u = ps.shear;
@@ -174,9 +180,11 @@ void apply_tangential(PairSlot& s, int i, const Candidate& c, const LawParams& p
   const double msq = fs.squaredNorm();
   bool sliding = false;
   if (msq > cap * cap) {
-    const double m = std::sqrt(msq);
-    fs = m > 0 ? Vec3(fs * (cap / m)) : Vec3::Zero();
-    u = ks > 0 ? Vec3(-fs / ks) : Vec3::Zero();
+    // msq > cap^2 >= 0, so |fs| > 0 and ks > 0: the spring is scaled back
+    // to the cap, u with it (fs = -ks u).
+    const double r = cap / std::sqrt(msq);
+    fs *= r;
+    u *= r;
     sliding = true;
     // Slip loss = work of the relative motion on the spring (trapezoid) minus
     // the spring energy gained: it closes the energy balance exactly.
@@ -238,15 +246,16 @@ void apply_law(PairSlot& s, Candidate* cand, int nc, Sharing sharing, const LawP
   if (volume_energy < 0) {
     double k = lp.kn;
     en = elastic_forces(all, na, lp.kn, sharing, k);
-    p.c = lp.c * std::sqrt(k / lp.kn);  // 2 zeta sqrt(m_eff k): the dashpot of the contact's stiffness
+    if (k != lp.kn) p.c = lp.c * std::sqrt(k / lp.kn);  // 2 zeta sqrt(m_eff k): the dashpot of the contact's stiffness
   }
   s.friction_loss += match_points(s, cand, nc, lp.ks, sharing);
   if (volume_energy >= 0) restiffen_volume_spring(s, volume_ks);
   if (all == cand) {
     for (int i = 0; i < nc; ++i) {
+      const PointMotion m(cand[i], A, B);
       double fn;
-      const Vec3 fnv = apply_normal(s, cand[i], p, A, B, fn);
-      apply_tangential(s, i, cand[i], p, A, B, p.mu * std::max(fn, 0.0), fnv);
+      const Vec3 fnv = apply_normal(s, cand[i], p, m, fn);
+      apply_tangential(s, i, cand[i], p, m, p.mu * std::max(fn, 0.0), fnv);
     }
   } else {
     // Each point's normal force counts for the kept point nearest it: the
@@ -257,7 +266,7 @@ void apply_law(PairSlot& s, Candidate* cand, int nc, Sharing sharing, const LawP
     for (int j = 0; j < nc; ++j) fnv[j] = Vec3::Zero(), load[j] = 0;
     for (int i = 0; i < na; ++i) {
       double fn;
-      const Vec3 f = apply_normal(s, all[i], p, A, B, fn);
+      const Vec3 f = apply_normal(s, all[i], p, PointMotion(all[i], A, B), fn);
       int near = 0;
       double best = (all[i].pos - cand[0].pos).squaredNorm();
       for (int j = 1; j < nc; ++j) {
@@ -266,7 +275,7 @@ void apply_law(PairSlot& s, Candidate* cand, int nc, Sharing sharing, const LawP
       }
       fnv[near] += f, load[near] += std::max(fn, 0.0);
     }
-    for (int j = 0; j < nc; ++j) apply_tangential(s, j, cand[j], p, A, B, p.mu * load[j], fnv[j]);
+    for (int j = 0; j < nc; ++j) apply_tangential(s, j, cand[j], p, PointMotion(cand[j], A, B), p.mu * load[j], fnv[j]);
   }
   s.elastic_n = volume_energy >= 0 ? volume_energy : en;
 }
@@ -327,6 +336,7 @@ void World::Impl::prepare_query(ThreadScratch& ts) const {
   q.workspace = &ts.contact;
   q.all_points = &ts.law_points;
   q.wall_box = &ts.wall_box;
+  ts.material_ks = law.material.kn / law.material.kn_ks;
 }
 
 ContactSide World::Impl::contact_side(std::uint32_t body, bool volume) const {
@@ -367,13 +377,12 @@ void World::Impl::compute_pair(PairSlot& s, PersistentManifold* hold_state, Thre
   const auto& law = settings.laws;
   LawParams lp;
   lp.kn = law.material.kn;
-  lp.ks = lp.kn / law.material.kn_ks;
+  lp.ks = ts.material_ks;
   lp.mu = law.material.friction;
   lp.dt = dt_used;
   const bool free_a = kind[a] == BodyKind::free || kind[a] == BodyKind::force_driven;
   const bool free_b = kind[b] == BodyKind::free || kind[b] == BodyKind::force_driven;
-  const double ma = 1.0 / inv_mass[a], mb = 1.0 / inv_mass[b];
-  const double meff = free_a && free_b ? ma * mb / (ma + mb) : free_a ? ma : mb;
+  const double meff = 1.0 / (free_a && free_b ? inv_mass[a] + inv_mass[b] : free_a ? inv_mass[a] : inv_mass[b]);
   lp.c = 2 * zeta * std::sqrt(meff * lp.kn);
 
   ContactQuery& q = slot_query(ts, lp.kn, s, hold_state);

@@ -93,6 +93,7 @@ struct ThreadScratch {
   ConvexShape wall_box = wall_box_shape();
   /// The contact table's query (World::Impl::prepare_query, then per slot).
   ContactQuery query;
+  double material_ks = 0;  ///< kn / kn_ks of the material (World::Impl::prepare_query)
 };
 
 struct World::Impl {

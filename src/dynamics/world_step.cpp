@@ -71,8 +71,12 @@ void rotate_world(Quat4& q, const Vec3& w, double h) {
   }
   const Quat4 r{c * q[0] - e[0] * q[1] - e[1] * q[2] - e[2] * q[3], c * q[1] + e[0] * q[0] + e[1] * q[3] - e[2] * q[2],
                 c * q[2] - e[0] * q[3] + e[1] * q[0] + e[2] * q[1], c * q[3] + e[0] * q[2] - e[1] * q[1] + e[2] * q[0]};
-  const double n = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
-  for (int i = 0; i < 4; ++i) q[i] = r[i] / n;
+  // Renormalised: |r|^2 = 1 + delta with delta of the order of the rounding,
+  // where one Newton step for 1 / sqrt, (3 - |r|^2) / 2, is exact to
+  // 3 delta^2 / 8 (no root, no division); the root otherwise.
+  const double n2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3];
+  const double inv = std::abs(n2 - 1) < 1e-6 ? 1.5 - 0.5 * n2 : 1 / std::sqrt(n2);
+  for (int i = 0; i < 4; ++i) q[i] = r[i] * inv;
 }
 
 template <class F>
@@ -333,11 +337,12 @@ void World::Impl::check_limits() const {
     };
     if (!x[b].allFinite() || !v[b].allFinite() || !omega[b].allFinite() || !force[b].allFinite())
       fail("has a non-finite position, velocity or force");
-    const double sp = v[b].norm();
-    if (sp > lim.max_speed) fail("speed " + std::to_string(sp) + " m/s exceeds " + std::to_string(lim.max_speed));
-    const double sr = omega[b].norm() * radius[b];
-    if (sr > lim.max_speed)
-      fail("rotational speed |omega| r = " + std::to_string(sr) + " m/s exceeds " + std::to_string(lim.max_speed));
+    const double vmax2 = lim.max_speed * lim.max_speed;  // squared: no root unless it fails
+    if (v[b].squaredNorm() > vmax2)
+      fail("speed " + std::to_string(v[b].norm()) + " m/s exceeds " + std::to_string(lim.max_speed));
+    if (omega[b].squaredNorm() * radius[b] * radius[b] > vmax2)
+      fail("rotational speed |omega| r = " + std::to_string(omega[b].norm() * radius[b]) + " m/s exceeds " +
+           std::to_string(lim.max_speed));
   }
   if (overlap_violation >= 0) {
     const auto k = static_cast<std::size_t>(overlap_violation);

@@ -557,11 +557,20 @@ void check_hold(bool on_cube, double e) {
   if (e == 1.0) {
     EXPECT_LT(h.rms_v.back(), 1.1 * h.rms_v.front()) << what << ": jitter grows";
     EXPECT_LT(h.rms_w.back(), 1.1 * h.rms_w.front()) << what << ": jitter grows";
-    // the window mean stays where it starts (no pumping of the rocking); the
-    // sanitizer run's windows are 10x shorter, so their means are noisier
-    // (measured there: 1.07e-3 d0 on a cube)
-    EXPECT_LT(std::abs(h.mean_u.back() - h.mean_u.front()), (kSanitized ? 3e-3 : 1e-3) * h.d0)
-        << what << ": the mean height creeps";
+    // The mean height stays where it starts (no pumping of the rocking): the
+    // run's second half against its first. One window of 1e5 steps holds
+    // about a hundred periods of the 0.3 d0 bounce, so its mean carries a
+    // phase residual of up to amplitude / (pi x periods), about 1e-3 d0,
+    // which a change in the last digit of the poses moves (measured: a first
+    // window of 1.3e-4 d0 and, with rotations rounded differently, 1.24e-3 d0);
+    // half the run holds five windows and a fifth of that residual. The
+    // sanitizer run's windows are 10x shorter, so their means are noisier.
+    const std::size_t half = h.mean_u.size() / 2;
+    double first = 0, second = 0;
+    for (std::size_t k = 0; k < half; ++k) first += h.mean_u[k] / half, second += h.mean_u[half + k] / half;
+    std::printf("%s: mean height - static, first half %.3e d0, second half %.3e d0\n", what, first / h.d0,
+                second / h.d0);
+    EXPECT_LT(std::abs(second - first), (kSanitized ? 3e-3 : 1e-3) * h.d0) << what << ": the mean height creeps";
   } else {
     // On a cube the four points' tangential springs (no tangential dashpot)
     // carry a sway and twist that decays only through the normal dashpot's

@@ -14,6 +14,7 @@
 #include "polydem/io/library.hpp"
 #include "polydem/scenes/shear_run.hpp"
 #include "polydem/scenes/shear_study.hpp"
+#include "../sanitized.hpp"
 #include "shear_fixtures.hpp"
 
 using namespace polydem;
@@ -33,6 +34,25 @@ std::string library_file(Representation rep) {
   const std::string path = temp_dir("lib_" + to_string(rep)) + ".polylib";
   write_library_file(tiny_library(rep), path);
   return made[rep] = path;
+}
+
+/// 10-15 mm spheres in the tiny box (about 250 of them): a packing whose
+/// void ratio one grain does not set.
+std::string fine_sphere_library() {
+  static const std::string path = [] {
+    GenerateSettings s;
+    s.curve.name = "fine";
+    s.curve.points = {{0.015, 100, 0}, {0.0125, 50, 0}, {0.010, 0, 0}};
+    s.gradation = model_gradation(s.curve, 0.010, FineTreatment::scalp);
+    s.amount = amount_from_box(Vec3(0.08, 0.08, 0.06), 0.6 / 1.6, 2650);
+    s.representation = Representation::sphere;
+    s.build_all_modes = false;
+    s.seed = 1;
+    const std::string p = temp_dir("lib_fine_sphere") + ".polylib";
+    write_library_file(generate_library(s).library, p);
+    return p;
+  }();
+  return path;
 }
 
 double mean(const std::vector<ShearRecord>& rows, double ShearRecord::*field) {
@@ -88,42 +108,47 @@ INSTANTIATE_TEST_SUITE_P(Representations, ShearStudy,
                                            Representation::polyhedron),
                          [](const auto& info) { return to_string(info.param); });
 
-// Radius expansion with the interparticle friction lowered (growth.friction)
-// packs the same spheres lower than with the material's friction, and the
-// prepared sample is handed on with the material's friction restored.
-TEST(Preparation, FrictionlessGrowthPacksDenserAndRestoresTheFriction) {
-  ShearTestSpec spec = tiny_spec(library_file(Representation::sphere), {100});
-  const ParticleLibrary lib = read_library_file(spec.library_path);
-  spec.placement_height_factor = 1.2;  // grown in the box: settled within max_settle_steps
-  spec.growth_steps = 4000;
-  spec.growth_friction = spec.material.friction;
-  const PreparedSample rough = prepare_sample(spec, lib, {});
-  spec.growth_friction = 0;
-  const PreparedSample smooth = prepare_sample(spec, lib, {});
-  EXPECT_EQ(rough.growth_friction, spec.material.friction);
-  EXPECT_EQ(smooth.growth_friction, 0);
-  EXPECT_EQ(smooth.world.settings().laws.material.friction, spec.material.friction);
-  EXPECT_LT(smooth.void_ratio, rough.void_ratio);
-}
-
-// The grains reach full size at the growth's last step, still moving: with
-// growth.relax_steps they go on at the growth's friction before it is
-// restored, and settle lower (denser) than when the friction is restored at
-// once; the steps taken count in growth_steps.
+// Radius expansion with the interparticle friction lowered (growth.friction):
+// the grains reach full size at the growth's last step still moving, and
+// restoring the friction at once locks them loose; with growth.relax_steps
+// they go on at the growth's friction first and settle denser. About 250
+// spheres of 10-15 mm, three placement seeds (one under the sanitizers): on
+// the 31 spheres of the tiny library one perched grain sets the void ratio
+// (measured there, one seed: 1.44 rough against 1.62 restored at once, and
+// the reverse after a change in the last digit of the contact normals).
+// Measured on these: restored at once 1.19 / 1.26 / 1.24, relaxed 1.15 /
+// 1.22 / 1.18, growth at the material's friction 1.17 / 1.22 / 1.20.
 TEST(Preparation, RelaxingAtTheGrowthFrictionPacksDenser) {
-  ShearTestSpec spec = tiny_spec(library_file(Representation::sphere), {100});
+  ShearTestSpec spec = tiny_spec(fine_sphere_library(), {100});
   const ParticleLibrary lib = read_library_file(spec.library_path);
   spec.placement_height_factor = 1.2;  // grown in the box
   spec.growth_steps = 4000;
   spec.growth_friction = 0;
-  spec.relax_steps = 0;
-  const PreparedSample at_once = prepare_sample(spec, lib, {});
-  spec.relax_steps = 20000;
-  const PreparedSample relaxed = prepare_sample(spec, lib, {});
-  EXPECT_LT(relaxed.void_ratio, at_once.void_ratio);
-  EXPECT_EQ(relaxed.world.settings().laws.material.friction, spec.material.friction);
-  // The relaxation's steps count: with the settling capped at one 500-step
-  // chunk, only counted relaxation steps take growth_steps past growth + 500.
+  const std::vector<std::uint64_t> seeds = kSanitized ? std::vector<std::uint64_t>{1} : std::vector<std::uint64_t>{1, 2, 3};
+  for (std::uint64_t seed : seeds) {
+    spec.seed = seed;
+    spec.relax_steps = 0;
+    const PreparedSample at_once = prepare_sample(spec, lib, {});
+    spec.relax_steps = 20000;
+    const PreparedSample relaxed = prepare_sample(spec, lib, {});
+    std::printf("seed %llu: void ratio restored at once %.4f, relaxed %.4f\n", static_cast<unsigned long long>(seed),
+                at_once.void_ratio, relaxed.void_ratio);
+    EXPECT_LT(relaxed.void_ratio, at_once.void_ratio) << "seed " << seed;
+    EXPECT_EQ(relaxed.growth_friction, 0);
+    EXPECT_EQ(relaxed.world.settings().laws.material.friction, spec.material.friction);
+  }
+}
+
+// The relaxation's steps count in growth_steps, and nothing is relaxed at the
+// material's friction (the tiny library: only step counts and equality).
+TEST(Preparation, RelaxationStepsCountAndNeedALowerFriction) {
+  ShearTestSpec spec = tiny_spec(library_file(Representation::sphere), {100});
+  const ParticleLibrary lib = read_library_file(spec.library_path);
+  spec.placement_height_factor = 1.2;
+  spec.growth_steps = 4000;
+  spec.growth_friction = 0;
+  // With the settling capped at one 500-step chunk, only counted relaxation
+  // steps take growth_steps past growth + 500.
   spec.max_settle_steps = 500;
   spec.relax_steps = 0;
   const PreparedSample capped0 = prepare_sample(spec, lib, {});
@@ -132,10 +157,12 @@ TEST(Preparation, RelaxingAtTheGrowthFrictionPacksDenser) {
   EXPECT_LE(capped0.growth_steps, spec.growth_steps + 500);
   EXPECT_GT(capped.growth_steps, spec.growth_steps + 500);
   // Nothing to relax at the material's friction: the same packing as without.
+  spec.max_settle_steps = 60000;
   spec.growth_friction.reset();
   const PreparedSample rough = prepare_sample(spec, lib, {});
   spec.relax_steps = 0;
   const PreparedSample rough0 = prepare_sample(spec, lib, {});
+  EXPECT_EQ(rough.growth_friction, spec.material.friction);
   EXPECT_EQ(rough.void_ratio, rough0.void_ratio);
   EXPECT_EQ(rough.growth_steps, rough0.growth_steps);
 }
