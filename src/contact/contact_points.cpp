@@ -48,10 +48,7 @@ VolumeLaw pair_volume_law(const VolumeLawChoice& choice, double area_ref, double
 
 namespace {
 
-/// The q of the manifold law's shared energy E = 1/2 kn (sum d_i^q)^(2/q)
-/// (dynamics/contact_forces.cpp), for the clip's energy depth below.
-constexpr double kManifoldQ = 8;
-static_assert(kManifoldQ == 8, "take_manifold's smooth maximum takes three square roots");
+static_assert(kManifoldEnergyExponent == 8, "take_manifold's smooth maximum takes three square roots");
 
 /// The contact's normal stiffness at fixed S, (p - 1) c V^(p-2) |S|^2: a flat
 /// contact's dF/dd (VolumeLaw::stiffness); the dashpot and the tangential

@@ -39,7 +39,7 @@ namespace polydem {
 namespace {
 
 /// The exponent q of the manifold's shared energy (see the top of the file).
-constexpr double kManifoldQ = 8;
+constexpr double kManifoldQ = kManifoldEnergyExponent;
 
 struct Kin {
   Vec3 x, v, w;

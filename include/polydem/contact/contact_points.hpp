@@ -42,6 +42,11 @@ struct ContactPoint {
   std::uint64_t feature;  ///< finds the point again next step (kSingleFeature: a witness point)
 };
 
+/// The exponent q of the manifold law's shared energy of its point depths,
+/// E = 1/2 kn (sum d_i^q)^(2/q) (dynamics/contact_forces.cpp; the clip's
+/// energy depth in take_manifold, contact_points.cpp, uses the same q).
+inline constexpr double kManifoldEnergyExponent = 8;
+
 /// What a polyhedron pair's law asks of its geometry.
 enum class PointGeometry : std::uint8_t {
   witness,   ///< the point law: one point between the narrowphase's witness points
