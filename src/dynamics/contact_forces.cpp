@@ -321,6 +321,17 @@ void take_points(PairSlot& s, const ContactPoints& cp) {
 
 }  // namespace
 
+void World::Impl::update_wall_solids() {
+  wall_solids.resize(walls.size());
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const Wall& w = walls[k];
+    WallSolid& solid = wall_solids[k];
+    solid.centre = w.centre, solid.n = w.normal, solid.u = w.u, solid.v = w.v;
+    solid.half_u = w.half_u, solid.half_v = w.half_v, solid.thickness = w.thickness;
+    solid.rectangle = w.shape == WallShape::rectangle;
+  }
+}
+
 void World::Impl::prepare_query(ThreadScratch& ts) const {
   const auto& law = settings.laws;
   ContactQuery& q = ts.query;
@@ -437,10 +448,7 @@ void World::Impl::compute_wall(PairSlot& s, PersistentManifold* hold_state, Thre
   lp.mu = w.friction;
   lp.dt = dt_used;
   lp.c = 2 * zeta * std::sqrt(lp.kn / inv_mass[b]);
-  WallSolid solid;
-  solid.centre = w.centre, solid.n = w.normal, solid.u = w.u, solid.v = w.v;
-  solid.half_u = w.half_u, solid.half_v = w.half_v, solid.thickness = w.thickness;
-  solid.rectangle = w.shape == WallShape::rectangle;
+  const WallSolid& solid = wall_solids[s.a];
   ContactQuery& q = slot_query(ts, lp.kn, s, hold_state);
   ContactPoints cp;
   wall_contact_points(solid, contact_side(b, q.geometry == PointGeometry::overlap), q, cp);

@@ -139,6 +139,9 @@ struct World::Impl {
 
   // walls
   std::vector<Wall> walls;
+  /// The walls as the contact table's solids (update_wall_solids(), each force evaluation).
+  std::vector<WallSolid> wall_solids;
+  void update_wall_solids();
 
   // Verlet list
   std::vector<BodyPair> pairs;        ///< body-body candidates

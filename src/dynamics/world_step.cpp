@@ -172,6 +172,7 @@ void World::Impl::evaluate_forces() {
   PersistentManifold* const ph = holding ? slot_holds.data() : nullptr;
   PersistentManifold* const wh = holding ? wall_slot_holds.data() : nullptr;
   for (auto& sc : scratch) prepare_query(*sc.p);
+  update_wall_solids();
   parallel_range(threads, slots.size(), 64, [&](std::size_t lo, std::size_t hi, int ts) {
     ThreadScratch& sc = *scratch[ts].p;
     for (std::size_t i = lo; i < hi; ++i) compute_pair(slots[i], ph ? ph + i : nullptr, sc);
