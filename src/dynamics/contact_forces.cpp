@@ -140,7 +140,8 @@ struct PointMotion {
       : ra(c.pos - A.x), rb(c.pos - B.x), vrel((B.v + B.w.cross(rb)) - (A.v + A.w.cross(ra))) {}
 };
 
-Vec3 apply_normal(PairSlot& s, const Candidate& c, const LawParams& p, const PointMotion& m, double& fn) {
+[[gnu::always_inline]] inline Vec3 apply_normal(PairSlot& s, const Candidate& c, const LawParams& p, const PointMotion& m,
+                                                double& fn) {
   const Vec3& n = c.n;
   const Vec3 &ra = m.ra, &rb = m.rb;
   const double vn = m.vrel.dot(n);  // > 0: separating
@@ -159,8 +160,8 @@ Vec3 apply_normal(PairSlot& s, const Candidate& c, const LawParams& p, const Poi
 
 /// Tangential spring of point i of slot s, capped at `cap`; adds its force to
 /// the slot's totals and fills result i (normal force `fnv`).
-void apply_tangential(PairSlot& s, int i, const Candidate& c, const LawParams& p, const PointMotion& m, double cap,
-                      const Vec3& fnv) {
+[[gnu::always_inline]] inline void apply_tangential(PairSlot& s, int i, const Candidate& c, const LawParams& p,
+                                                   const PointMotion& m, double cap, const Vec3& fnv) {
   const Vec3& n = c.n;
   const Vec3 &ra = m.ra, &rb = m.rb, &vrel = m.vrel;
   const double vn = vrel.dot(n);
