@@ -152,6 +152,57 @@ void sphere_at(const ContactSide& s, std::uint32_t k, Vec3& c, double& r) {
   }
 }
 
+/// Two convex solids, A at pa and B at pb, as the fresh (not held) contact
+/// path sees them. A is a body (frame_a = pa) or a wall's box solid (`wall`:
+/// frame_a is the wall's own frame, every point the clip kept feeds the normal
+/// law, and a clip is held only while its four points are all of them; no
+/// single point is held). The volume law's calibration inputs: the reference
+/// face area, the two contact radii (rc_b infinite for a wall) and the
+/// smaller bounding radius.
+struct ConvexPair {
+  const ConvexShape& a;
+  Pose pa;
+  const ConvexShape& b;
+  Pose pb;
+  Pose frame_a;
+  double scale_a, scale_b;
+  double area_ref, rc_a, rc_b, r_min;
+  bool wall;
+};
+
+/// The narrowphase with the pair's cache, then the law's geometry: the
+/// exact overlap (volume), the witness point (point) or the clip (manifold,
+/// held for later steps when `hold` > 0).
+void fresh_convex_points(const ConvexPair& p, ContactQuery& q, double hold, ContactPoints& out) {
+  const ConvexContact cc = collide(p.a, p.pa, p.b, p.pb, *q.cache, *q.workspace, *q.narrowphase);
+  out.queried = true, out.from_cache = cc.from_cache;
+  if (q.hold) q.hold->clear();
+  const bool overlapping = cc.status == ContactStatus::penetrating || cc.status == ContactStatus::failed;
+  if (!overlapping || cc.distance >= 0) return;
+  out.depth = -cc.distance;
+  if (q.geometry == PointGeometry::overlap) {
+    // GJK/EPA (warm) only decides whether the exact overlap is worth computing.
+    const VolumeLaw vl = pair_volume_law(q.volume, p.area_ref, p.rc_a, p.rc_b, p.r_min);
+    const VolumeContact vc = volume_contact(p.a, p.pa, p.b, p.pb, vl, *q.workspace);
+    if (vc.active && vc.area > 0) {
+      take_volume(vc, vl, vc.normal, out.depth, out);
+      out.couple = vc.couple;
+    }
+  } else if (q.geometry == PointGeometry::witness) {
+    out.point[out.count++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, out.depth, 0, 1, kSingleFeature};
+  } else {
+    const ContactManifold man = contact_manifold(p.a, p.pa, p.b, p.pb, cc, *q.cache, *q.workspace, *q.manifold);
+    out.shared = true;
+    take_manifold(man, cc, out.depth, q, p.wall, out);
+    const bool clip_held = out.count > 0 && out.point[0].feature != kSingleFeature &&
+                           (!p.wall || (!out.all && man.kept == man.count));
+    if (hold > 0 && clip_held)
+      hold_manifold(man, p.a, p.pa, p.b, p.pb, p.frame_a, p.scale_a, p.scale_b, hold * out.depth, *q.hold);
+    else if (hold > 0 && !p.wall && out.count == 1 && cc.from_cache)  // its feature certified this step
+      hold_single(p.pa, p.pb, p.scale_a, p.scale_b, hold * out.depth, *q.hold);
+  }
+}
+
 // --- body pairs ---------------------------------------------------------
 
 /// Polyhedron against polyhedron: the law's geometry, with the pair's
@@ -179,33 +230,9 @@ void polyhedron_polyhedron(const ContactSide& a, const ContactSide& b, ContactQu
     out.shared = true;
     return;
   }
-  const ConvexContact cc = collide(sa, pa, sb, pb, cache, *q.workspace, *q.narrowphase);
-  out.queried = true, out.from_cache = cc.from_cache;
-  if (q.hold) q.hold->clear();
-  const bool overlapping = cc.status == ContactStatus::penetrating || cc.status == ContactStatus::failed;
-  if (!overlapping || cc.distance >= 0) return;
-  out.depth = -cc.distance;
-  if (q.geometry == PointGeometry::overlap) {
-    // GJK/EPA (warm) only decides whether the exact overlap is worth computing.
-    const double area_ref = std::min(a.max_face_area, b.max_face_area);
-    const VolumeLaw vl = pair_volume_law(q.volume, area_ref, a.contact_radius, b.contact_radius,
-                                         std::min(a.radius, b.radius));
-    const VolumeContact vc = volume_contact(sa, pa, sb, pb, vl, *q.workspace);
-    if (vc.active && vc.area > 0) {
-      take_volume(vc, vl, vc.normal, out.depth, out);
-      out.couple = vc.couple;
-    }
-  } else if (q.geometry == PointGeometry::witness) {
-    out.point[out.count++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, out.depth, 0, 1, kSingleFeature};
-  } else {
-    const ContactManifold man = contact_manifold(sa, pa, sb, pb, cc, cache, *q.workspace, *q.manifold);
-    out.shared = true;
-    take_manifold(man, cc, out.depth, q, false, out);
-    if (hold > 0 && out.count > 0 && out.point[0].feature != kSingleFeature)
-      hold_manifold(man, sa, pa, sb, pb, pa, a.scale, b.scale, hold * out.depth, *q.hold);
-    else if (hold > 0 && out.count == 1 && cc.from_cache)  // its feature certified this step
-      hold_single(pa, pb, a.scale, b.scale, hold * out.depth, *q.hold);
-  }
+  fresh_convex_points({sa, pa, sb, pb, pa, a.scale, b.scale, std::min(a.max_face_area, b.max_face_area),
+                       a.contact_radius, b.contact_radius, std::min(a.radius, b.radius), false},
+                      q, hold, out);
 }
 
 /// A polyhedron against the spheres of a sphere or clump: the exact closest
@@ -423,29 +450,9 @@ void polyhedron_wall(const WallSolid& w, const ContactSide& b, ContactQuery& q, 
       out.shared = true;
       return;
     }
-    const ConvexContact cc = collide(box, box_pose, shp, pose, cache, *q.workspace, *q.narrowphase);
-    out.queried = true, out.from_cache = cc.from_cache;
-    if (q.hold) q.hold->clear();
-    const bool overlapping = cc.status == ContactStatus::penetrating || cc.status == ContactStatus::failed;
-    if (!overlapping || cc.distance >= 0) return;
-    out.depth = -cc.distance;
-    if (q.geometry == PointGeometry::overlap) {
-      const VolumeLaw vl = pair_volume_law(q.volume, b.max_face_area, b.contact_radius,
-                                           std::numeric_limits<double>::infinity(), b.radius);
-      const VolumeContact vc = volume_contact(box, box_pose, shp, pose, vl, *q.workspace);
-      if (vc.active && vc.area > 0) {
-        take_volume(vc, vl, vc.normal, out.depth, out);
-        out.couple = vc.couple;
-      }
-    } else if (q.geometry == PointGeometry::witness) {
-      out.point[out.count++] = {0.5 * (cc.point_a + cc.point_b), cc.normal, cc.normal, out.depth, 0, 1, kSingleFeature};
-    } else {
-      const ContactManifold man = contact_manifold(box, box_pose, shp, pose, cc, cache, *q.workspace, *q.manifold);
-      out.shared = true;
-      take_manifold(man, cc, out.depth, q, true, out);
-      if (hold > 0 && out.count > 0 && !out.all && man.kept == man.count && out.point[0].feature != kSingleFeature)
-        hold_manifold(man, box, box_pose, shp, pose, wall_pose, 1, b.scale, hold * out.depth, *q.hold);
-    }
+    fresh_convex_points({box, box_pose, shp, pose, wall_pose, 1, b.scale, b.max_face_area, b.contact_radius,
+                         std::numeric_limits<double>::infinity(), b.radius, true},
+                        q, hold, out);
     return;
   }
   const Plane plane{n, n.dot(w.centre)};  // the half-space n . x <= n . c
