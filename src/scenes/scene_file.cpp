@@ -266,11 +266,16 @@ ShearTestSpec read_shear_test_spec(const std::string& path, const std::vector<st
     s.threads = r.integer(*t, "time.", "threads", s.threads, 1, 256);
   }
   if (const toml::table* o = r.table(root, "output", false)) {
-    r.check_keys(*o, "output.", {"every", "vtk", "vtk_every", "checkpoint_seconds"});
+    r.check_keys(*o, "output.", {"every", "vtk", "vtk_every", "checkpoint_seconds", "sample_csv"});
     if (const toml::node* n = o->get("vtk")) {
       const auto v = n->value<bool>();
       if (!v || !n->is_boolean()) r.fail("output.vtk", "expected true or false");
       s.write_vtk = *v;
+    }
+    if (const toml::node* n = o->get("sample_csv")) {
+      const auto v = n->value<bool>();
+      if (!v || !n->is_boolean()) r.fail("output.sample_csv", "expected true or false");
+      s.write_sample_csv = *v;
     }
     s.checkpoint_seconds = r.number(*o, "output.", "checkpoint_seconds", s.checkpoint_seconds, 0, 1e9, true);
     s.output_every = r.integer(*o, "output.", "every", s.output_every, 1, 1000000000);

@@ -83,6 +83,29 @@ void write_world_vtp(const World& w, const ShearBox& box, double upper_top, doub
   write_scene_vtp(scene_bodies(w), box_outlines(box, upper_top, shift), path);
 }
 
+/// The prepared sample's bodies, one CSV row each, for a second code to start
+/// from the same sample: centre [m], orientation (w, x, y, z; body principal
+/// frame to world), radius [m] (a sphere's own, else the bounding radius),
+/// mass [kg] and principal moments [kg m^2]. Written atomically.
+void write_sample_csv(const World& w, const std::string& path) {
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "body,shape,x_m,y_m,z_m,qw,qx,qy,qz,radius_m,mass_kg,ixx_kg_m2,iyy_kg_m2,izz_kg_m2\n";
+  char buf[512];
+  for (std::uint32_t i = 0; i < w.body_count(); ++i) {
+    if (w.kind(i) != BodyKind::free) continue;
+    const ShapeKind k = w.shape_kind(i);
+    const char* shape = k == ShapeKind::sphere ? "sphere" : k == ShapeKind::clump ? "clump" : "polyhedron";
+    const Vec3 x = w.position(i), in = w.inertia(i);
+    const Quat4 q = w.orientation(i);
+    const double r = k == ShapeKind::sphere ? w.sphere_radius(i) : w.bounding_radius(i);
+    std::snprintf(buf, sizeof buf, "%u,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", i,
+                  shape, x.x(), x.y(), x.z(), q[0], q[1], q[2], q[3], r, w.mass(i), in.x(), in.y(), in.z());
+    out << buf;
+  }
+  file.commit();
+}
+
 std::string frame_name(const std::string& tag, const char* kind, std::int64_t n) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "_%06lld.vtp", static_cast<long long>(n));
@@ -380,6 +403,7 @@ ShearRunResult run_shear_test(const ShearTestSpec& spec, const ShearRunOptions& 
     os << "box width / d_max = " << spec.box.width / sample.d_max << " (standards ask for at least 10)";
     r.warnings.push_back(os.str());
   }
+  if (spec.write_sample_csv) write_sample_csv(sample.world, (fs::path(opt.out_dir) / "prepared.csv").string());
   if (spec.write_vtk)
     // The preparation walls reach far higher (preparation_wall_top); drawn up to d_max above the sample.
     write_world_vtp(sample.world, spec.box, std::min(sample.walls.top, sample.height + sample.d_max), 0,

@@ -77,6 +77,8 @@ TEST(SceneFile, UnknownKeysSuggestTheNearestValidOne) {
   EXPECT_NE(error_of(lib + "[time]\nsafety = 0\n").find("time.safety: value 0 out of range"), std::string::npos);
   EXPECT_NE(error_of(lib + "[test]\nmax_shear_displacement = nan\n").find("test.max_shear_displacement"),
             std::string::npos);
+  EXPECT_NE(error_of(lib + "[output]\nsample_csv = 1\n").find("output.sample_csv: expected true or false"),
+            std::string::npos);
 }
 
 TEST(SceneFile, OverridesReplaceKeysWithTheFilesChecks) {

@@ -6,6 +6,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "polydem/io/library.hpp"
 #include "polydem/scenes/shear_run.hpp"
@@ -105,4 +109,42 @@ TEST(ShearRun, AFailureBeforeTheFirstStepLeavesNoRunDirectory) {
   EXPECT_THROW(run_shear_test(good, resume), std::invalid_argument);
   EXPECT_TRUE(fs::exists(fs::path(opt.out_dir) / "summary.json"));
   fs::remove_all(root);
+}
+
+TEST(ShearRun, PreparedSampleCsvHoldsEveryGrainAtItsSizeAndMass) {
+  // output.sample_csv: one row per grain of the prepared sample, for a second
+  // code to start from; each sphere's mass is the density's 4/3 pi r^3.
+  ShearTestSpec spec = test::tiny_spec(sphere_library(), {50});
+  spec.write_vtk = false;
+  spec.vtk_every = 0;
+  spec.write_sample_csv = true;
+  ShearRunOptions opt;
+  opt.progress = false;
+  opt.out_dir = test::temp_path("run_sample_csv");
+  fs::remove_all(opt.out_dir);
+  const ShearRunResult r = run_shear_test(spec, opt);
+  std::ifstream in(fs::path(opt.out_dir) / "prepared.csv");
+  ASSERT_TRUE(in.good());
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("body,shape,x_m,y_m,z_m,qw,qx,qy,qz,radius_m,mass_kg", 0), 0u) << line;
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 14u) << line;
+    EXPECT_EQ(f[1], "sphere");
+    const double x = std::stod(f[2]), y = std::stod(f[3]), z = std::stod(f[4]), rad = std::stod(f[9]);
+    const double mass = std::stod(f[10]);
+    EXPECT_NEAR(mass, spec.material.density * 4.0 / 3.0 * std::numbers::pi * rad * rad * rad, 1e-12 * mass);
+    EXPECT_GT(x, 0);
+    EXPECT_LT(x, spec.box.length);
+    EXPECT_GT(y, 0);
+    EXPECT_LT(y, spec.box.width);
+    EXPECT_GT(z, 0);
+    ++rows;
+  }
+  EXPECT_EQ(rows, r.sample_info.particles);
+  fs::remove_all(opt.out_dir);
 }

@@ -120,6 +120,7 @@ struct ShearTestSpec {
   int output_every = 500;  ///< steps between CSV rows during shear
   int vtk_every = 0;       ///< steps between VTK frames (0: none)
   bool write_vtk = true;   ///< false: no VTK file at all (prepared sample, frames)
+  bool write_sample_csv = false;  ///< true: the prepared sample's bodies as prepared.csv (for a second code)
   double checkpoint_seconds = 600;  ///< wall time between checkpoints of a running stress
   std::uint64_t seed = 1;
 };
