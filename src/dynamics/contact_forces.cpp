@@ -32,6 +32,7 @@
 #include <cmath>
 #include <limits>
 
+#include "polydem/contact/sphere_contacts.hpp"
 #include "world_impl.hpp"
 
 namespace polydem {
@@ -371,6 +372,61 @@ ContactSide World::Impl::contact_side(std::uint32_t body, bool volume) const {
   return side;
 }
 
+namespace {
+
+/// Rolling resistance of a touching sphere pair (WorldSettings::laws.rolling_friction).
+void rolling_resistance(const World::Impl& w, PairSlot& s, const LawParams& lp) {
+  const auto& law = w.settings.laws;
+  const std::uint32_t a = s.a, b = s.b;
+  if (law.rolling_friction > 0) {
+    const Vec3 n = s.normal;
+    Vec3 wr = w.omega[b] - w.omega[a];
+    wr -= n * n.dot(wr);
+    const double wn = wr.norm();
+    if (wn > 0) {
+      const double reff = w.radius[a] * w.radius[b] / (w.radius[a] + w.radius[b]);
+      const double fn = s.result[0].fn.norm();
+      const double ieff = 1.0 / (1.0 / w.inertia[a].minCoeff() + 1.0 / w.inertia[b].minCoeff());
+      const double mag = std::min(law.rolling_friction * reff * fn, wn * ieff / lp.dt);
+      const Vec3 t = -mag * wr / wn;
+      s.torque_b += t;
+      s.torque_a -= t;
+      s.friction_loss += mag * wn * lp.dt;
+    }
+  }
+}
+
+/// A sphere pair: the general path's arithmetic in its order
+/// (pair_contact_points' sphere_sphere_points, take_points, apply_law with one
+/// independent point), without its records: the same bits, and
+/// bench_dynamics' sphere_1thread the faster for it (docs/performance.md).
+void sphere_pair(const World::Impl& w, PairSlot& s, const LawParams& lp) {
+  const std::uint32_t a = s.a, b = s.b;
+  const SphereContact sc = sphere_sphere(w.x[a], w.radius[a], w.x[b], w.radius[b]);
+  if (sc.distance >= 0) {
+    end_contact(s);
+    return;
+  }
+  Candidate c{0.5 * (sc.point_a + sc.point_b), sc.normal, sc.normal, -sc.distance, 0, 1, 0};
+  s.depth = c.depth;
+  s.normal = c.n;
+  const double d = std::max(c.depth, 0.0);
+  c.elastic = lp.kn * d;
+  // match_points for one point of feature 0: an old point (a sphere pair
+  // has one, of feature 0) keeps its history, else a fresh spring.
+  if (s.count == 0) s.points[0] = PointState{Vec3::Zero(), lp.ks, 0};
+  s.count = 1;
+  const Kin A{w.x[a], w.v[a], w.omega[a]}, B{w.x[b], w.v[b], w.omega[b]};
+  const PointMotion m(c, A, B);
+  double fn;
+  const Vec3 fnv = apply_normal(s, c, lp, m, fn);
+  apply_tangential(s, 0, c, lp, m, lp.mu * std::max(fn, 0.0), fnv);
+  s.elastic_n = 0.5 * lp.kn * d * d;
+  rolling_resistance(w, s, lp);
+}
+
+}  // namespace
+
 void World::Impl::compute_pair(PairSlot& s, PersistentManifold* hold_state, ThreadScratch& ts) const {
   const std::uint32_t a = s.a, b = s.b;
   const Vec3 d = x[b] - x[a];
@@ -396,6 +452,11 @@ void World::Impl::compute_pair(PairSlot& s, PersistentManifold* hold_state, Thre
   const bool free_b = kind[b] == BodyKind::free || kind[b] == BodyKind::force_driven;
   const double meff = 1.0 / (free_a && free_b ? inv_mass[a] + inv_mass[b] : free_a ? inv_mass[a] : inv_mass[b]);
   lp.c = 2 * zeta * std::sqrt(meff * lp.kn);
+  if (shape_kind[a] == ShapeKind::sphere && shape_kind[b] == ShapeKind::sphere) {
+    sphere_pair(*this, s, lp);
+    if (s.count == 0 && hold_state) hold_state->clear();
+    return;
+  }
 
   ContactQuery& q = slot_query(ts, lp.kn, s, hold_state);
   const bool volume = q.geometry == PointGeometry::overlap;
@@ -418,23 +479,6 @@ void World::Impl::compute_pair(PairSlot& s, PersistentManifold* hold_state, Thre
   if (cp.volume_energy >= 0) {
     s.torque_b += s.couple;
     s.torque_a -= s.couple;
-  }
-  // Rolling resistance (sphere pairs only).
-  if (law.rolling_friction > 0 && shape_kind[a] == ShapeKind::sphere && shape_kind[b] == ShapeKind::sphere) {
-    const Vec3 n = s.normal;
-    Vec3 wr = omega[b] - omega[a];
-    wr -= n * n.dot(wr);
-    const double wn = wr.norm();
-    if (wn > 0) {
-      const double reff = radius[a] * radius[b] / (radius[a] + radius[b]);
-      const double fn = s.result[0].fn.norm();
-      const double ieff = 1.0 / (1.0 / inertia[a].minCoeff() + 1.0 / inertia[b].minCoeff());
-      const double mag = std::min(law.rolling_friction * reff * fn, wn * ieff / lp.dt);
-      const Vec3 t = -mag * wr / wn;
-      s.torque_b += t;
-      s.torque_a -= t;
-      s.friction_loss += mag * wn * lp.dt;
-    }
   }
 }
 

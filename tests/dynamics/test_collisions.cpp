@@ -140,3 +140,39 @@ TEST_P(CubeOnWall, CubeCubeFaceOnDuration) {
   EXPECT_NEAR(o.duration, t_expected, 3 * s.dt + 1e-3 * t_expected);
   EXPECT_NEAR(o.restitution, 1.0, 1e-3);
 }
+
+TEST(RollingResistance, SpinOnAPressedSphereDecaysAtMuRReffFnAndIsBookedAsFriction) {
+  // A sphere spinning about an axis in the contact plane, pressed by d0 into a
+  // fixed one, frictionless, without gravity or dashpot: the rolling torque
+  // is mu_r R_eff kn d (R_eff = r_a r_b / (r_a + r_b)) against the spin, so
+  // omega falls linearly at mu_r R_eff kn d / I, and the rotational energy it
+  // loses is booked as friction dissipation.
+  WorldSettings s;
+  s.laws.material.kn = 1e5;
+  s.laws.material.friction = 0;
+  s.laws.restitution = 1;
+  s.laws.rolling_friction = 0.05;
+  s.gravity = Vec3::Zero();
+  s.dt = 1e-6;
+  World w(s);
+  const double ra = 0.02, rb = 0.01, rho = 2650, d0 = 1e-4;
+  w.add_sphere(ra, World::sphere_mass(ra, rho), Vec3(0, 0, 0), BodyKind::fixed);
+  // Its mass 1e4 x the solid's (inertia kept), so that the normal force
+  // hardly moves it: over the run it separates by kn d0 / m (n dt)^2 / 2,
+  // 4.5e-6 of d0.
+  BodyMass mb = World::sphere_mass(rb, rho);
+  mb.mass *= 1e4;
+  const auto b = w.add_sphere(rb, mb, Vec3(ra + rb - d0, 0, 0));
+  const double w0 = 50;
+  w.set_angular_velocity(b, Vec3(0, 0, w0));
+  const double ib = w.inertia(b).x();
+  const int n = 100;
+  w.step(n);
+  const double reff = ra * rb / (ra + rb);
+  const double expected = w0 - n * s.dt * s.laws.rolling_friction * reff * s.laws.material.kn * d0 / ib;
+  EXPECT_NEAR(w.angular_velocity(b).z(), expected, 1e-4 * (w0 - expected));
+  EXPECT_NEAR(w.angular_velocity(b).x(), 0, 1e-12);
+  const EnergyTerms e = w.energy();
+  const double lost = 0.5 * ib * (w0 * w0 - w.angular_velocity(b).squaredNorm());
+  EXPECT_NEAR(e.friction_dissipated, lost, 1e-3 * lost);
+}
