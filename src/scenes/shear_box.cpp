@@ -57,13 +57,18 @@ double depth_in_added_part(const World& w, std::uint32_t b, const Wall& old, con
 
 }  // namespace
 
-ShearBoxWalls add_shear_box(World& world, const ShearBox& box, double top, double wall_friction, double overlap) {
+ShearBoxWalls add_shear_box(World& world, const ShearBox& box, double top, double wall_friction, double overlap,
+                            double max_offset) {
   ShearBoxWalls w;
-  w.floor = world.add_wall(Wall::rectangle({0.5 * box.length, 0.5 * box.width, 0}, Vec3::UnitZ(), Vec3::UnitX(),
-                                           0.5 * box.length, 0.5 * box.width, wall_friction));
+  const double thickness = max_offset > 0 || overlap > 0 ? max_offset + 2 * overlap : 0;
+  Wall floor = Wall::rectangle({0.5 * box.length, 0.5 * box.width, 0}, Vec3::UnitZ(), Vec3::UnitX(), 0.5 * box.length,
+                               0.5 * box.width, wall_friction);
+  floor.thickness = thickness;
+  w.floor = world.add_wall(floor);
   auto lower = sides(box, 0, box.lower_height, wall_friction);
   lower[1] = sides(box, 0, box.lower_height + overlap, wall_friction)[1];
-  const auto upper = upper_sides(box, top, wall_friction, overlap);
+  auto upper = upper_sides(box, top, wall_friction, overlap);
+  for (int i = 0; i < 4; ++i) lower[i].thickness = upper[i].thickness = thickness;
   for (int i = 0; i < 4; ++i) w.lower[i] = world.add_wall(lower[i]);
   for (int i = 0; i < 4; ++i) w.upper[i] = world.add_wall(upper[i]);
   w.top = top;

@@ -162,7 +162,8 @@ PreparedSample prepare_sample(const ShearTestSpec& spec, const ParticleLibrary& 
   w.set_settings(stage_settings(spec, spec.growth_damping, 0));
   // The upper sides reach far above the column: a particle thrown up during
   // growth must not leave the box over them (docs/stability.md).
-  out.walls = add_shear_box(w, box, preparation_wall_top(box, column), spec.box_friction.walls, out.d_max);
+  out.walls = add_shear_box(w, box, preparation_wall_top(box, column), spec.box_friction.walls, out.d_max,
+                            spec.max_shear_displacement);
   const double rho = spec.material.density;
   for (const PlacedBody& b : placement.bodies) {
     const LibraryParticle& p = lib.particles[b.index];

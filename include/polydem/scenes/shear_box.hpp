@@ -29,8 +29,15 @@ struct ShearBoxWalls {
 /// `overlap` (use the largest particle size): the upper x = 0 side down (x < 0
 /// is outside the box at any height), the lower x = L side up (x > L + d is
 /// outside too). The y sides of both halves are coplanar and leave no hole.
+/// Every wall is a solid `max_offset + 2 overlap` deep behind its face
+/// (max_offset: the largest offset of the halves the test reaches, the
+/// maximum shear displacement [m]); 0 for both: the walls' own rule, four
+/// bounding radii of the body met. Where the halves no longer overlap, the
+/// solids close the box at the plane: the lower x = 0 side's top lies under
+/// 0 < x < u and the upper x = L side's underside over L < x < L + u, for any
+/// offset u up to max_offset, whatever the size of the grain.
 ShearBoxWalls add_shear_box(World& world, const ShearBox& box, double top, double wall_friction,
-                            double overlap = 0);
+                            double overlap = 0, double max_offset = 0);
 
 /// Top [m] of the upper side walls while the sample is made (placement,
 /// growth, settling, loading): 1000 box heights above the placement column
