@@ -322,8 +322,8 @@ constexpr PairFn kPairTable[kShapeKindCount][kShapeKindCount] = {
 /// A sphere (centre c, radius r) against the wall's solid: the closest
 /// point of the box (or the plane), or out through the nearest face from
 /// inside.
-void sphere_wall(const WallSolid& w, const Mat3& wall_rot, double thick, const Vec3& c, double r,
-                 std::uint64_t feature, ContactPoints& out) {
+bool sphere_wall_contact(const WallSolid& w, const Mat3& wall_rot, double thick, const Vec3& c, double r,
+                         std::uint64_t feature, ContactPoint& p) {
   const Vec3& n = w.n;
   Vec3 nn = n;
   double dep;
@@ -337,7 +337,7 @@ void sphere_wall(const WallSolid& w, const Mat3& wall_rot, double thick, const V
     if (cl != lc) {
       const Vec3 dq = wall_rot * (lc - cl);
       const double dist = dq.norm();
-      if (dist >= r) return;
+      if (dist >= r) return false;
       nn = dq / dist, dep = r - dist;
       q = w.centre + wall_rot * cl;
     } else {
@@ -354,12 +354,20 @@ void sphere_wall(const WallSolid& w, const Mat3& wall_rot, double thick, const V
     }
   } else {
     const double hc = n.dot(c - w.centre);
-    if (hc >= r) return;
+    if (hc >= r) return false;
     dep = r - hc;
     q = c - hc * n;
   }
-  out.add_deepest({q, nn, nn, dep, 0, 1, feature});
-  out.depth = std::max(out.depth, dep);
+  p = {q, nn, nn, dep, 0, 1, feature};
+  return true;
+}
+
+void sphere_wall(const WallSolid& w, const Mat3& wall_rot, double thick, const Vec3& c, double r,
+                 std::uint64_t feature, ContactPoints& out) {
+  ContactPoint p;
+  if (!sphere_wall_contact(w, wall_rot, thick, c, r, feature, p)) return;
+  out.add_deepest(p);
+  out.depth = std::max(out.depth, p.depth);
 }
 
 Mat3 wall_rotation(const WallSolid& w) {
@@ -506,6 +514,12 @@ using WallFn = void (*)(const WallSolid&, const ContactSide&, ContactQuery&, Con
 constexpr WallFn kWallTable[kShapeKindCount] = {polyhedron_wall, spheres_wall, spheres_wall};
 
 }  // namespace
+
+bool sphere_wall_point(const WallSolid& w, const Vec3& c, double r, ContactPoint& p) {
+  if (w.n.dot(c - w.centre) > r) return false;  // beyond the wall's face plane
+  const double thick = w.thickness > 0 ? w.thickness : 4 * r;
+  return sphere_wall_contact(w, wall_rotation(w), thick, c, r, 0, p);
+}
 
 void pair_contact_points(const ContactSide& a, const ContactSide& b, ContactQuery& q, ContactPoints& out) {
   kPairTable[static_cast<int>(a.kind)][static_cast<int>(b.kind)](a, b, q, out);

@@ -396,10 +396,29 @@ void rolling_resistance(const World::Impl& w, PairSlot& s, const LawParams& lp) 
   }
 }
 
-/// A sphere pair: the general path's arithmetic in its order
-/// (pair_contact_points' sphere_sphere_points, take_points, apply_law with one
-/// independent point), without its records: the same bits, and
-/// bench_dynamics' sphere_1thread the faster for it (docs/performance.md).
+/// One sphere point (a sphere pair, or a sphere against a wall): apply_law's
+/// arithmetic in its order for one independent point of feature 0 (the
+/// general path's elastic_forces, match_points, apply_normal and
+/// apply_tangential), without the contact table's record: the same bits.
+void one_sphere_point(PairSlot& s, Candidate& c, const LawParams& lp, const Kin& A, const Kin& B) {
+  s.depth = c.depth;
+  s.normal = c.n;
+  const double d = std::max(c.depth, 0.0);
+  c.elastic = lp.kn * d;
+  // match_points for one point of feature 0: an old point (a sphere contact
+  // has one, of feature 0) keeps its history, else a fresh spring.
+  if (s.count == 0) s.points[0] = PointState{Vec3::Zero(), lp.ks, 0};
+  s.count = 1;
+  const PointMotion m(c, A, B);
+  double fn;
+  const Vec3 fnv = apply_normal(s, c, lp, m, fn);
+  apply_tangential(s, 0, c, lp, m, lp.mu * std::max(fn, 0.0), fnv);
+  s.elastic_n = 0.5 * lp.kn * d * d;
+}
+
+/// A sphere pair: pair_contact_points' sphere_sphere_points, then the law
+/// (bench_dynamics' sphere_1thread the faster for the direct path,
+/// docs/performance.md).
 void sphere_pair(const World::Impl& w, PairSlot& s, const LawParams& lp) {
   const std::uint32_t a = s.a, b = s.b;
   const SphereContact sc = sphere_sphere(w.x[a], w.radius[a], w.x[b], w.radius[b]);
@@ -408,21 +427,20 @@ void sphere_pair(const World::Impl& w, PairSlot& s, const LawParams& lp) {
     return;
   }
   Candidate c{0.5 * (sc.point_a + sc.point_b), sc.normal, sc.normal, -sc.distance, 0, 1, 0};
-  s.depth = c.depth;
-  s.normal = c.n;
-  const double d = std::max(c.depth, 0.0);
-  c.elastic = lp.kn * d;
-  // match_points for one point of feature 0: an old point (a sphere pair
-  // has one, of feature 0) keeps its history, else a fresh spring.
-  if (s.count == 0) s.points[0] = PointState{Vec3::Zero(), lp.ks, 0};
-  s.count = 1;
-  const Kin A{w.x[a], w.v[a], w.omega[a]}, B{w.x[b], w.v[b], w.omega[b]};
-  const PointMotion m(c, A, B);
-  double fn;
-  const Vec3 fnv = apply_normal(s, c, lp, m, fn);
-  apply_tangential(s, 0, c, lp, m, lp.mu * std::max(fn, 0.0), fnv);
-  s.elastic_n = 0.5 * lp.kn * d * d;
+  one_sphere_point(s, c, lp, Kin{w.x[a], w.v[a], w.omega[a]}, Kin{w.x[b], w.v[b], w.omega[b]});
   rolling_resistance(w, s, lp);
+}
+
+/// A sphere against a wall's solid: wall_contact_points' point, then the law.
+void sphere_wall_slot(const World::Impl& w, PairSlot& s, const WallSolid& solid, const Wall& wall,
+                      const LawParams& lp) {
+  const std::uint32_t b = s.b;
+  Candidate c;
+  if (!sphere_wall_point(solid, w.x[b], w.radius[b], c)) {
+    end_contact(s);
+    return;
+  }
+  one_sphere_point(s, c, lp, Kin{wall.centre, wall.velocity, Vec3::Zero()}, Kin{w.x[b], w.v[b], w.omega[b]});
 }
 
 }  // namespace
@@ -494,6 +512,11 @@ void World::Impl::compute_wall(PairSlot& s, PersistentManifold* hold_state, Thre
   lp.dt = dt_used;
   lp.c = 2 * zeta * std::sqrt(lp.kn / inv_mass[b]);
   const WallSolid& solid = wall_solids[s.a];
+  if (shape_kind[b] == ShapeKind::sphere) {
+    sphere_wall_slot(*this, s, solid, w, lp);
+    if (s.count == 0 && hold_state) hold_state->clear();
+    return;
+  }
   ContactQuery& q = slot_query(ts, lp.kn, s, hold_state);
   ContactPoints cp;
   wall_contact_points(solid, contact_side(b, q.geometry == PointGeometry::overlap), q, cp);

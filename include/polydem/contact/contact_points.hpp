@@ -143,5 +143,9 @@ struct ContactPoints {
 void pair_contact_points(const ContactSide& a, const ContactSide& b, ContactQuery& q, ContactPoints& out);
 /// The contact of wall solid w (side a, its normal into the free space) with body b.
 void wall_contact_points(const WallSolid& w, const ContactSide& b, ContactQuery& q, ContactPoints& out);
+/// The point that wall_contact_points gives a lone sphere (centre c, radius r
+/// [m]): the closest point of w's solid, or out through its nearest face from
+/// inside; feature 0, weight 1. False where they do not touch.
+bool sphere_wall_point(const WallSolid& w, const Vec3& c, double r, ContactPoint& p);
 
 }  // namespace polydem
