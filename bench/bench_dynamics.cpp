@@ -236,6 +236,16 @@ void run(benchmark::State& state, bool spheres, ContactLaw law, int threads = 2,
       static_cast<unsigned long long>(p.held), static_cast<unsigned long long>(p.list_rebuilds));
 }
 
+/// POLYDEM_BENCH_ITERATIONS=N: every benchmark runs exactly N iterations of
+/// 20 steps from the settled packing, so that two builds compared in one run
+/// step through the same states (with a minimum time instead, the faster
+/// build runs more steps of a packing that still moves, and its contacts per
+/// particle differ).
+void fixed_iterations(benchmark::internal::Benchmark* b) {
+  const char* e = std::getenv("POLYDEM_BENCH_ITERATIONS");
+  if (e && std::atol(e) > 0) b->Iterations(std::atol(e));
+}
+
 }  // namespace
 
 static void BM_SettledPacking_point(benchmark::State& s) { run(s, false, ContactLaw::point); }
@@ -245,11 +255,11 @@ static void BM_SettledPacking_volume(benchmark::State& s) { run(s, false, Contac
 static void BM_SettledPacking_sphere(benchmark::State& s) { run(s, true, ContactLaw::point); }
 // one thread: the per-core figure to set beside LIGGGHTS' (one core)
 static void BM_SettledPacking_sphere1(benchmark::State& s) { run(s, true, ContactLaw::point, 1); }
-BENCHMARK(BM_SettledPacking_point)->Name("BM_SettledPacking/polyhedron_point")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_SettledPacking_manifold)->Name("BM_SettledPacking/polyhedron_manifold")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_SettledPacking_held)->Name("BM_SettledPacking/polyhedron_manifold_held")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_SettledPacking_volume)->Name("BM_SettledPacking/polyhedron_volume")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_SettledPacking_sphere)->Name("BM_SettledPacking/sphere")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_SettledPacking_sphere1)->Name("BM_SettledPacking/sphere_1thread")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SettledPacking_point)->Name("BM_SettledPacking/polyhedron_point")->Unit(benchmark::kMillisecond)->UseRealTime()->Apply(fixed_iterations);
+BENCHMARK(BM_SettledPacking_manifold)->Name("BM_SettledPacking/polyhedron_manifold")->Unit(benchmark::kMillisecond)->UseRealTime()->Apply(fixed_iterations);
+BENCHMARK(BM_SettledPacking_held)->Name("BM_SettledPacking/polyhedron_manifold_held")->Unit(benchmark::kMillisecond)->UseRealTime()->Apply(fixed_iterations);
+BENCHMARK(BM_SettledPacking_volume)->Name("BM_SettledPacking/polyhedron_volume")->Unit(benchmark::kMillisecond)->UseRealTime()->Apply(fixed_iterations);
+BENCHMARK(BM_SettledPacking_sphere)->Name("BM_SettledPacking/sphere")->Unit(benchmark::kMillisecond)->UseRealTime()->Apply(fixed_iterations);
+BENCHMARK(BM_SettledPacking_sphere1)->Name("BM_SettledPacking/sphere_1thread")->Unit(benchmark::kMillisecond)->UseRealTime()->Apply(fixed_iterations);
 
 BENCHMARK_MAIN();

@@ -134,11 +134,25 @@ bool take_held(PersistentManifold& hold, const ConvexShape* incident, const Pose
   return out.from_hold;
 }
 
+/// A sphere contact's one point (false: apart).
+bool sphere_point(const SphereContact& sc, std::uint64_t feature, ContactPoint& p) {
+  if (sc.distance >= 0) return false;
+  p = {0.5 * (sc.point_a + sc.point_b), sc.normal, sc.normal, -sc.distance, 0, 1, feature};
+  return true;
+}
+
 void add_sphere_contact(const SphereContact& sc, std::uint64_t feature, ContactPoints& out) {
-  if (sc.distance >= 0) return;
-  const double dep = -sc.distance;
-  out.add_deepest({0.5 * (sc.point_a + sc.point_b), sc.normal, sc.normal, dep, 0, 1, feature});
-  out.depth = std::max(out.depth, dep);
+  ContactPoint p;
+  if (!sphere_point(sc, feature, p)) return;
+  out.add_deepest(p);
+  out.depth = std::max(out.depth, p.depth);
+}
+
+void add_sphere_pair(const Vec3& ca, double ra, const Vec3& cb, double rb, std::uint64_t feature, ContactPoints& out) {
+  ContactPoint p;
+  if (!sphere_sphere_point(ca, ra, cb, rb, feature, p)) return;
+  out.add_deepest(p);
+  out.depth = std::max(out.depth, p.depth);
 }
 
 /// A side's spheres: its members (clump) or itself.
@@ -286,8 +300,8 @@ void spheres_spheres(const ContactSide& a, const ContactSide& b, ContactQuery&, 
     near(b, a, nb);
     for (std::uint32_t i = 0; i < na.count; ++i)
       for (std::uint32_t j = 0; j < nb.count; ++j)
-        add_sphere_contact(sphere_sphere(na.centre[i], na.radius[i], nb.centre[j], nb.radius[j]),
-                           na.index[i] * 65536u + nb.index[j], out);
+        add_sphere_pair(na.centre[i], na.radius[i], nb.centre[j], nb.radius[j], na.index[i] * 65536u + nb.index[j],
+                        out);
     return;
   }
   const std::uint32_t na = sphere_count(a), nb = sphere_count(b);
@@ -299,14 +313,14 @@ void spheres_spheres(const ContactSide& a, const ContactSide& b, ContactQuery&, 
       Vec3 cb;
       double rb;
       sphere_at(b, j, cb, rb);
-      add_sphere_contact(sphere_sphere(ca, ra, cb, rb), i * 65536u + j, out);
+      add_sphere_pair(ca, ra, cb, rb, i * 65536u + j, out);
     }
   }
 }
 
 /// Two single spheres: one closed form, no member filter.
 void sphere_sphere_points(const ContactSide& a, const ContactSide& b, ContactQuery&, ContactPoints& out) {
-  add_sphere_contact(sphere_sphere(*a.centre, a.radius, *b.centre, b.radius), 0, out);
+  add_sphere_pair(*a.centre, a.radius, *b.centre, b.radius, 0, out);
 }
 
 using PairFn = void (*)(const ContactSide&, const ContactSide&, ContactQuery&, ContactPoints&);
@@ -514,6 +528,11 @@ using WallFn = void (*)(const WallSolid&, const ContactSide&, ContactQuery&, Con
 constexpr WallFn kWallTable[kShapeKindCount] = {polyhedron_wall, spheres_wall, spheres_wall};
 
 }  // namespace
+
+bool sphere_sphere_point(const Vec3& ca, double ra, const Vec3& cb, double rb, std::uint64_t feature,
+                         ContactPoint& p) {
+  return sphere_point(sphere_sphere(ca, ra, cb, rb), feature, p);
+}
 
 bool sphere_wall_point(const WallSolid& w, const Vec3& c, double r, ContactPoint& p) {
   if (w.n.dot(c - w.centre) > r) return false;  // beyond the wall's face plane

@@ -32,7 +32,6 @@
 #include <cmath>
 #include <limits>
 
-#include "polydem/contact/sphere_contacts.hpp"
 #include "world_impl.hpp"
 
 namespace polydem {
@@ -397,9 +396,12 @@ void rolling_resistance(const World::Impl& w, PairSlot& s, const LawParams& lp) 
 }
 
 /// One sphere point (a sphere pair, or a sphere against a wall): apply_law's
-/// arithmetic in its order for one independent point of feature 0 (the
-/// general path's elastic_forces, match_points, apply_normal and
-/// apply_tangential), without the contact table's record: the same bits.
+/// arithmetic in its order for one independent point of feature 0 (its
+/// elastic_forces, match_points, apply_normal and apply_tangential) without
+/// their loops and copies: the same bits, 5 % faster on bench_dynamics'
+/// sphere_1thread than calling apply_law. The test
+/// Clump.OneMemberClumpsMoveAsTheSpheresOfTheDirectPath holds the two to
+/// the same trajectories.
 void one_sphere_point(PairSlot& s, Candidate& c, const LawParams& lp, const Kin& A, const Kin& B) {
   s.depth = c.depth;
   s.normal = c.n;
@@ -416,17 +418,16 @@ void one_sphere_point(PairSlot& s, Candidate& c, const LawParams& lp, const Kin&
   s.elastic_n = 0.5 * lp.kn * d * d;
 }
 
-/// A sphere pair: pair_contact_points' sphere_sphere_points, then the law
+/// A sphere pair: the table's point (sphere_sphere_point), then the law
 /// (bench_dynamics' sphere_1thread the faster for the direct path,
 /// docs/performance.md).
 void sphere_pair(const World::Impl& w, PairSlot& s, const LawParams& lp) {
   const std::uint32_t a = s.a, b = s.b;
-  const SphereContact sc = sphere_sphere(w.x[a], w.radius[a], w.x[b], w.radius[b]);
-  if (sc.distance >= 0) {
+  Candidate c;
+  if (!sphere_sphere_point(w.x[a], w.radius[a], w.x[b], w.radius[b], 0, c)) {
     end_contact(s);
     return;
   }
-  Candidate c{0.5 * (sc.point_a + sc.point_b), sc.normal, sc.normal, -sc.distance, 0, 1, 0};
   one_sphere_point(s, c, lp, Kin{w.x[a], w.v[a], w.omega[a]}, Kin{w.x[b], w.v[b], w.omega[b]});
   rolling_resistance(w, s, lp);
 }

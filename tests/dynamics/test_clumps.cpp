@@ -159,3 +159,76 @@ TEST(Clump, FlatDumbbellOnWallIsTwoSpringsInParallel) {
   EXPECT_NEAR(w.energy().kinetic(), ke0, 1e-4 * ke0);
   EXPECT_NEAR(w.energy().balance, 0, 1e-4 * ke0);
 }
+
+// Spheres take a direct path through the law (dynamics/contact_forces.cpp:
+// sphere_pair, sphere_wall_slot); one-member clumps of the same spheres go
+// through the contact table (spheres_spheres, spheres_wall) and the general
+// law. A member at the clump's centre is the sphere itself, so the two worlds
+// must move alike: five spheres of three sizes, friction, dashpot and local
+// damping, spun and thrown at each other, at a plane and over the edge of a
+// rectangle, for 40,000 steps. Any difference between the two paths' contact
+// points, springs or energy books shows here.
+TEST(Clump, OneMemberClumpsMoveAsTheSpheresOfTheDirectPath) {
+  WorldSettings s;
+  s.laws.material.kn = 2e5;
+  s.laws.material.friction = 0.4;
+  s.laws.restitution = 0.6;
+  s.laws.local_damping = 0.05;
+  s.gravity = Vec3(0, 0, -9.81);
+  s.dt = 1e-5;
+  const double rho = 2650;
+  const std::vector<double> r = {0.010, 0.007, 0.012, 0.005, 0.009};
+  const std::vector<Vec3> x0 = {Vec3(0.004, 0, 0.03), Vec3(0.005, 0.005, 0.055), Vec3(-0.004, -0.004, 0.08),
+                                Vec3(0.004, -0.005, 0.1), Vec3(-0.005, 0.006, 0.12)};
+  auto build = [&](bool clumps) {
+    World w(s);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const BodyMass m = World::sphere_mass(r[i], rho);
+      if (clumps) {
+        const ClumpMember member{Vec3::Zero(), r[i]};
+        w.add_clump(std::span<const ClumpMember>(&member, 1), m, x0[i]);
+      } else {
+        w.add_sphere(r[i], m, x0[i]);
+      }
+      w.set_velocity(static_cast<std::uint32_t>(i), Vec3(0.2 * std::cos(i), 0.15 * std::sin(2.0 * i), -0.1));
+      w.set_angular_velocity(static_cast<std::uint32_t>(i), Vec3(3.0 - i, 2.0 * i, -1.5));
+    }
+    // a box 32 mm wide, and in it a step: a rectangle 3 mm high over x < 0
+    w.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ(), 0.3));
+    for (const Vec3& n : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0)})
+      w.add_wall(Wall::plane(-0.016 * n, n, 0.3));
+    w.add_wall(Wall::rectangle(Vec3(-0.008, 0, 0.003), Vec3::UnitZ(), Vec3::UnitX(), 0.008, 0.016, 0.3));
+    w.reset_energy();
+    return w;
+  };
+  World ws = build(false), wc = build(true);
+  std::vector<ContactRecord> rec;
+  std::size_t pair_steps = 0, wall_steps = 0, sliding_steps = 0;
+  for (int step = 1; step <= 40000; ++step) {
+    ws.step();
+    wc.step();
+    if (step % 100 == 0) {
+      ws.contacts(rec);
+      for (const ContactRecord& c : rec) (c.wall ? wall_steps : pair_steps) += 1, sliding_steps += c.sliding;
+    }
+    if (step % 4000 != 0) continue;
+    for (std::uint32_t b = 0; b < r.size(); ++b) {
+      SCOPED_TRACE("step " + std::to_string(step) + ", body " + std::to_string(b));
+      EXPECT_LT((ws.position(b) - wc.position(b)).norm(), 1e-12);
+      EXPECT_LT((ws.velocity(b) - wc.velocity(b)).norm(), 1e-10);
+      EXPECT_LT((ws.angular_velocity(b) - wc.angular_velocity(b)).norm(), 1e-8);
+    }
+    const EnergyTerms es = ws.energy(), ec = wc.energy();
+    const double scale = 1e-12 + 1e-10 * es.kinetic();
+    EXPECT_NEAR(es.kinetic(), ec.kinetic(), scale);
+    EXPECT_NEAR(es.elastic(), ec.elastic(), scale);
+    EXPECT_NEAR(es.friction_dissipated, ec.friction_dissipated, 1e-12 + 1e-10 * es.friction_dissipated);
+    EXPECT_NEAR(es.viscous_dissipated, ec.viscous_dissipated, 1e-12 + 1e-10 * es.viscous_dissipated);
+    EXPECT_NEAR(es.balance, ec.balance, scale);
+  }
+  // the spheres met each other and the walls, and slid
+  EXPECT_GT(pair_steps, 20u);
+  EXPECT_GT(wall_steps, 20u);
+  EXPECT_GT(sliding_steps, 0u);
+  EXPECT_GT(ws.energy().friction_dissipated, 0);
+}

@@ -147,5 +147,11 @@ void wall_contact_points(const WallSolid& w, const ContactSide& b, ContactQuery&
 /// [m]): the closest point of w's solid, or out through its nearest face from
 /// inside; feature 0, weight 1. False where they do not touch.
 bool sphere_wall_point(const WallSolid& w, const Vec3& c, double r, ContactPoint& p);
+/// The point that the table gives a pair of spheres (centres ca, cb, radii
+/// ra, rb [m]; a clump's members pair by pair): midway between the two
+/// surface points, normal from a to b, depth ra + rb - |cb - ca|, weight 1,
+/// the given feature. False where they do not touch.
+bool sphere_sphere_point(const Vec3& ca, double ra, const Vec3& cb, double rb, std::uint64_t feature,
+                         ContactPoint& p);
 
 }  // namespace polydem
