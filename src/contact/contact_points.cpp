@@ -134,13 +134,6 @@ bool take_held(PersistentManifold& hold, const ConvexShape* incident, const Pose
   return out.from_hold;
 }
 
-/// A sphere contact's one point (false: apart).
-bool sphere_point(const SphereContact& sc, std::uint64_t feature, ContactPoint& p) {
-  if (sc.distance >= 0) return false;
-  p = {0.5 * (sc.point_a + sc.point_b), sc.normal, sc.normal, -sc.distance, 0, 1, feature};
-  return true;
-}
-
 void add_sphere_contact(const SphereContact& sc, std::uint64_t feature, ContactPoints& out) {
   ContactPoint p;
   if (!sphere_point(sc, feature, p)) return;
@@ -528,11 +521,6 @@ using WallFn = void (*)(const WallSolid&, const ContactSide&, ContactQuery&, Con
 constexpr WallFn kWallTable[kShapeKindCount] = {polyhedron_wall, spheres_wall, spheres_wall};
 
 }  // namespace
-
-bool sphere_sphere_point(const Vec3& ca, double ra, const Vec3& cb, double rb, std::uint64_t feature,
-                         ContactPoint& p) {
-  return sphere_point(sphere_sphere(ca, ra, cb, rb), feature, p);
-}
 
 bool sphere_wall_point(const WallSolid& w, const Vec3& c, double r, ContactPoint& p) {
   if (w.n.dot(c - w.centre) > r) return false;  // beyond the wall's face plane

@@ -7,17 +7,6 @@
 
 namespace polydem {
 
-SphereContact sphere_sphere(const Vec3& ca, double ra, const Vec3& cb, double rb) {
-  SphereContact c;
-  const Vec3 d = cb - ca;
-  const double len = d.norm();
-  c.normal = len > 0 ? Vec3(d * (1 / len)) : Vec3::UnitX();
-  c.distance = len - ra - rb;
-  c.point_a = ca + ra * c.normal;
-  c.point_b = cb - rb * c.normal;
-  return c;
-}
-
 SphereContact sphere_plane(const Vec3& centre, double radius, const Plane& wall) {
   SphereContact c;
   c.normal = -wall.normal;

@@ -140,10 +140,9 @@ struct PointMotion {
       : ra(c.pos - A.x), rb(c.pos - B.x), vrel((B.v + B.w.cross(rb)) - (A.v + A.w.cross(ra))) {}
 };
 
-[[gnu::always_inline]] inline Vec3 apply_normal(PairSlot& s, const Candidate& c, const LawParams& p, const PointMotion& m,
+[[gnu::always_inline]] inline Vec3 normal_force(PairSlot& s, const Candidate& c, const LawParams& p, const PointMotion& m,
                                                 double& fn) {
   const Vec3& n = c.n;
-  const Vec3 &ra = m.ra, &rb = m.rb;
   const double vn = m.vrel.dot(n);  // > 0: separating
   // The dashpot may pull briefly at the end of a contact (the linear
   // spring-dashpot whose closed-form duration and restitution hold).
@@ -151,19 +150,22 @@ struct PointMotion {
   s.viscous_loss += -fd * vn * p.dt;
   const Vec3 fel = c.elastic * c.dir;
   fn = fel.dot(n) + fd;
-  const Vec3 f = fel + n * fd;
-  s.force_b += f;
-  s.torque_b += rb.cross(f);
-  s.torque_a -= ra.cross(f);
-  return f;
+  return fel + n * fd;
 }
 
-/// Tangential spring of point i of slot s, capped at `cap`; adds its force to
-/// the slot's totals and fills result i (normal force `fnv`).
-[[gnu::always_inline]] inline void apply_tangential(PairSlot& s, int i, const Candidate& c, const LawParams& p,
+/// Adds force f on b (minus on a) at the point of motion m to the slot's totals.
+[[gnu::always_inline]] inline void add_at(PairSlot& s, const PointMotion& m, const Vec3& f) {
+  s.force_b += f;
+  s.torque_b += m.rb.cross(f);
+  s.torque_a -= m.ra.cross(f);
+}
+
+/// Tangential spring of point i of slot s, capped at `cap`: returns its force
+/// on b and fills result i (normal force `fnv`).
+[[gnu::always_inline]] inline Vec3 tangential_force(PairSlot& s, int i, const Candidate& c, const LawParams& p,
                                                    const PointMotion& m, double cap, const Vec3& fnv) {
   const Vec3& n = c.n;
-  const Vec3 &ra = m.ra, &rb = m.rb, &vrel = m.vrel;
+  const Vec3& vrel = m.vrel;
   const double vn = vrel.dot(n);
   PointState& ps = s.points[i];
   Vec3 u = ps.shear;
@@ -194,9 +196,6 @@ struct PointMotion {
   }
   ps.shear = u;
   s.elastic_t += 0.5 * ks * u.squaredNorm();
-  s.force_b += fs;
-  s.torque_b += rb.cross(fs);
-  s.torque_a -= ra.cross(fs);
   PointResult& r = s.result[i];
   r.position = c.pos;
   r.fn = fnv;
@@ -204,6 +203,7 @@ struct PointMotion {
   r.depth = c.depth;
   r.sliding = sliding;
   r.normal = n;
+  return fs;
 }
 
 }  // namespace
@@ -255,8 +255,8 @@ void apply_law(PairSlot& s, Candidate* cand, int nc, Sharing sharing, const LawP
     for (int i = 0; i < nc; ++i) {
       const PointMotion m(cand[i], A, B);
       double fn;
-      const Vec3 fnv = apply_normal(s, cand[i], p, m, fn);
-      apply_tangential(s, i, cand[i], p, m, p.mu * std::max(fn, 0.0), fnv);
+      const Vec3 fnv = normal_force(s, cand[i], p, m, fn);
+      add_at(s, m, fnv + tangential_force(s, i, cand[i], p, m, p.mu * std::max(fn, 0.0), fnv));
     }
   } else {
     // Each point's normal force counts for the kept point nearest it: the
@@ -267,7 +267,9 @@ void apply_law(PairSlot& s, Candidate* cand, int nc, Sharing sharing, const LawP
     for (int j = 0; j < nc; ++j) fnv[j] = Vec3::Zero(), load[j] = 0;
     for (int i = 0; i < na; ++i) {
       double fn;
-      const Vec3 f = apply_normal(s, all[i], p, PointMotion(all[i], A, B), fn);
+      const PointMotion m(all[i], A, B);
+      const Vec3 f = normal_force(s, all[i], p, m, fn);
+      add_at(s, m, f);
       int near = 0;
       double best = (all[i].pos - cand[0].pos).squaredNorm();
       for (int j = 1; j < nc; ++j) {
@@ -276,7 +278,10 @@ void apply_law(PairSlot& s, Candidate* cand, int nc, Sharing sharing, const LawP
       }
       fnv[near] += f, load[near] += std::max(fn, 0.0);
     }
-    for (int j = 0; j < nc; ++j) apply_tangential(s, j, cand[j], p, PointMotion(cand[j], A, B), p.mu * load[j], fnv[j]);
+    for (int j = 0; j < nc; ++j) {
+      const PointMotion m(cand[j], A, B);
+      add_at(s, m, tangential_force(s, j, cand[j], p, m, p.mu * load[j], fnv[j]));
+    }
   }
   s.elastic_n = volume_energy >= 0 ? volume_energy : en;
 }
@@ -397,7 +402,7 @@ void rolling_resistance(const World::Impl& w, PairSlot& s, const LawParams& lp) 
 
 /// One sphere point (a sphere pair, or a sphere against a wall): apply_law's
 /// arithmetic in its order for one independent point of feature 0 (its
-/// elastic_forces, match_points, apply_normal and apply_tangential) without
+/// elastic_forces, match_points, normal_force and tangential_force) without
 /// their loops and copies: the same bits, 5 % faster on bench_dynamics'
 /// sphere_1thread than calling apply_law. The test
 /// Clump.OneMemberClumpsMoveAsTheSpheresOfTheDirectPath holds the two to
@@ -413,8 +418,8 @@ void one_sphere_point(PairSlot& s, Candidate& c, const LawParams& lp, const Kin&
   s.count = 1;
   const PointMotion m(c, A, B);
   double fn;
-  const Vec3 fnv = apply_normal(s, c, lp, m, fn);
-  apply_tangential(s, 0, c, lp, m, lp.mu * std::max(fn, 0.0), fnv);
+  const Vec3 fnv = normal_force(s, c, lp, m, fn);
+  add_at(s, m, fnv + tangential_force(s, 0, c, lp, m, lp.mu * std::max(fn, 0.0), fnv));
   s.elastic_n = 0.5 * lp.kn * d * d;
 }
 

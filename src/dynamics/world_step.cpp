@@ -59,7 +59,14 @@ void rotate_world(Quat4& q, const Vec3& w, double h) {
   if (!(a2 > 0)) return;
   Vec3 e;
   double c;
-  if (a2 < 1e-4) {
+  if (a2 < 4e-8) {
+    // (a/2)^2 = x < 1e-8: the next terms, x^2 / 24 and x^2 / 120, are below
+    // 4.2e-18, under half an ulp of 1 (a quasi-static step turns a grain by
+    // 1e-6 rad or less)
+    const double x = 0.25 * a2;
+    c = 1 - 0.5 * x;
+    e = (0.5 * h * (1 - x * (1.0 / 6))) * w;
+  } else if (a2 < 1e-4) {
     const double x = 0.25 * a2;  // (a/2)^2
     c = 1 - x * (0.5 - x * (1.0 / 24 - x * (1.0 / 720)));
     const double sinc = 1 - x * (1.0 / 6 - x * (1.0 / 120 - x * (1.0 / 5040)));  // sin(a/2) / (a/2)
@@ -173,27 +180,22 @@ void World::Impl::evaluate_forces() {
   PersistentManifold* const wh = holding ? wall_slot_holds.data() : nullptr;
   for (auto& sc : scratch) prepare_query(*sc.p);
   update_wall_solids();
-  parallel_range(threads, slots.size(), 64, [&](std::size_t lo, std::size_t hi, int ts) {
-    ThreadScratch& sc = *scratch[ts].p;
-    for (std::size_t i = lo; i < hi; ++i) compute_pair(slots[i], ph ? ph + i : nullptr, sc);
-  });
-  parallel_range(threads, wall_slots.size(), 64, [&](std::size_t lo, std::size_t hi, int ts) {
-    ThreadScratch& sc = *scratch[ts].p;
-    for (std::size_t i = lo; i < hi; ++i) compute_wall(wall_slots[i], wh ? wh + i : nullptr, sc);
-  });
-  profile.narrowphase += seconds_since(t0);
-  t0 = Clock::now();
-  // Deterministic reduction: a fixed order, whatever the thread count.
+  // Deterministic reduction: a fixed order (every pair slot, then every wall
+  // slot), whatever the thread count. On one thread each slot is added as
+  // soon as it is computed (one pass over the slots instead of two: the same
+  // sums in the same order, so the same bits as the separate pass that
+  // several threads need).
   const std::size_t n = x.size();
   for (std::size_t b = 0; b < n; ++b) contact_force[b] = Vec3::Zero(), torque[b] = Vec3::Zero();
+  for (Wall& wl : walls) wl.force = wl.torque = Vec3::Zero();
   double dn = 0;
   // The overlap limit is checked here, in the pass over the active slots,
   // and reported by check_limits() at the end of the step.
   const double olim = settings.limits.max_overlap_fraction;
   overlap_violation = -1;
-  for (std::size_t k = 0; k < slots.size(); ++k) {
+  const auto add_pair = [&](std::size_t k) {
     const PairSlot& s = slots[k];
-    if (s.count == 0) continue;
+    if (s.count == 0) return;
     if (overlap_violation < 0 && s.depth > olim * std::min(radius[s.a], radius[s.b]))
       overlap_violation = static_cast<std::int64_t>(k);
     contact_force[s.a] -= s.force_b;
@@ -204,12 +206,11 @@ void World::Impl::evaluate_forces() {
     dn += s.viscous_loss;
     if (s.queried) ++profile.pair_queries, profile.cache_hits += s.from_cache;
     profile.held += s.from_hold;
-  }
+  };
   // wall totals accumulate in place (no per-step buffers)
-  for (Wall& wl : walls) wl.force = wl.torque = Vec3::Zero();
-  for (std::size_t k = 0; k < wall_slots.size(); ++k) {
+  const auto add_wall = [&](std::size_t k) {
     const PairSlot& s = wall_slots[k];
-    if (s.count == 0) continue;
+    if (s.count == 0) return;
     profile.held += s.from_hold;
     if (overlap_violation < 0 && s.depth > olim * radius[s.b])
       overlap_violation = static_cast<std::int64_t>(slots.size() + k);
@@ -222,6 +223,27 @@ void World::Impl::evaluate_forces() {
     wl.torque -= s.couple;
     energy.friction_dissipated += s.friction_loss;
     dn += s.viscous_loss;
+  };
+  if (threads <= 1) {
+    ThreadScratch& sc = *scratch[0].p;
+    for (std::size_t i = 0; i < slots.size(); ++i) compute_pair(slots[i], ph ? ph + i : nullptr, sc), add_pair(i);
+    for (std::size_t i = 0; i < wall_slots.size(); ++i)
+      compute_wall(wall_slots[i], wh ? wh + i : nullptr, sc), add_wall(i);
+    profile.narrowphase += seconds_since(t0);
+    t0 = Clock::now();
+  } else {
+    parallel_range(threads, slots.size(), 64, [&](std::size_t lo, std::size_t hi, int ts) {
+      ThreadScratch& sc = *scratch[ts].p;
+      for (std::size_t i = lo; i < hi; ++i) compute_pair(slots[i], ph ? ph + i : nullptr, sc);
+    });
+    parallel_range(threads, wall_slots.size(), 64, [&](std::size_t lo, std::size_t hi, int ts) {
+      ThreadScratch& sc = *scratch[ts].p;
+      for (std::size_t i = lo; i < hi; ++i) compute_wall(wall_slots[i], wh ? wh + i : nullptr, sc);
+    });
+    profile.narrowphase += seconds_since(t0);
+    t0 = Clock::now();
+    for (std::size_t k = 0; k < slots.size(); ++k) add_pair(k);
+    for (std::size_t k = 0; k < wall_slots.size(); ++k) add_wall(k);
   }
   energy.viscous_dissipated += dn;
   for (std::size_t k = 0; k < walls.size(); ++k) {

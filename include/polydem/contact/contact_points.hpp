@@ -25,6 +25,7 @@
 #include "polydem/contact/manifold.hpp"
 #include "polydem/contact/persistent_manifold.hpp"
 #include "polydem/contact/shape_kind.hpp"
+#include "polydem/contact/sphere_contacts.hpp"
 #include "polydem/contact/volume_law.hpp"
 #include "polydem/geometry/convex_shape.hpp"
 #include "polydem/geometry/pose.hpp"
@@ -147,11 +148,21 @@ void wall_contact_points(const WallSolid& w, const ContactSide& b, ContactQuery&
 /// [m]): the closest point of w's solid, or out through its nearest face from
 /// inside; feature 0, weight 1. False where they do not touch.
 bool sphere_wall_point(const WallSolid& w, const Vec3& c, double r, ContactPoint& p);
+/// A sphere contact's one point: midway between the two surface points, the
+/// contact's normal, depth -distance, weight 1, the given feature. False
+/// where they do not touch.
+inline bool sphere_point(const SphereContact& sc, std::uint64_t feature, ContactPoint& p) {
+  if (sc.distance >= 0) return false;
+  p = {0.5 * (sc.point_a + sc.point_b), sc.normal, sc.normal, -sc.distance, 0, 1, feature};
+  return true;
+}
 /// The point that the table gives a pair of spheres (centres ca, cb, radii
-/// ra, rb [m]; a clump's members pair by pair): midway between the two
-/// surface points, normal from a to b, depth ra + rb - |cb - ca|, weight 1,
-/// the given feature. False where they do not touch.
-bool sphere_sphere_point(const Vec3& ca, double ra, const Vec3& cb, double rb, std::uint64_t feature,
-                         ContactPoint& p);
+/// ra, rb [m]; a clump's members pair by pair): sphere_point of
+/// sphere_sphere, normal from a to b. Inline: the direct sphere path of the
+/// dynamics calls it per pair and step.
+inline bool sphere_sphere_point(const Vec3& ca, double ra, const Vec3& cb, double rb, std::uint64_t feature,
+                                ContactPoint& p) {
+  return sphere_point(sphere_sphere(ca, ra, cb, rb), feature, p);
+}
 
 }  // namespace polydem

@@ -13,7 +13,17 @@ struct SphereContact {
 };
 
 /// Sphere (ca, ra) against sphere (cb, rb). Coincident centres get normal +x.
-SphereContact sphere_sphere(const Vec3& ca, double ra, const Vec3& cb, double rb);
+/// Inline: the sphere pairs of a packing call it once per pair and step.
+inline SphereContact sphere_sphere(const Vec3& ca, double ra, const Vec3& cb, double rb) {
+  SphereContact c;
+  const Vec3 d = cb - ca;
+  const double len = d.norm();
+  c.normal = len > 0 ? Vec3(d * (1 / len)) : Vec3::UnitX();
+  c.distance = len - ra - rb;
+  c.point_a = ca + ra * c.normal;
+  c.point_b = cb - rb * c.normal;
+  return c;
+}
 
 /// Sphere (centre, radius) against the half-space {n . x <= offset} of `wall`
 /// (wall.normal points out of the wall). Normal from the sphere into the wall (-n).
