@@ -194,10 +194,15 @@ void run(benchmark::State& state, bool spheres, ContactLaw law, int threads = 2,
     return;
   }
   World& w = *pk->world;
-  if (w.settings().threads != threads || w.settings().manifold.hold_fraction != persist) {
+  // POLYDEM_BENCH_SPHERE_ORIENTATION=1: spheres turn too (WorldSettings::sphere_orientation)
+  const char* so = std::getenv("POLYDEM_BENCH_SPHERE_ORIENTATION");
+  const bool orient = so && std::atoi(so) != 0;
+  if (w.settings().threads != threads || w.settings().manifold.hold_fraction != persist ||
+      w.settings().sphere_orientation != orient) {
     WorldSettings s = w.settings();
     s.threads = threads;
     s.manifold.hold_fraction = persist;
+    s.sphere_orientation = orient;
     w.set_settings(s);
   }
   w.reset_profile();

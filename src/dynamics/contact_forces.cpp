@@ -20,7 +20,9 @@
 // energy of the four alone (docs/dynamics.md, "Contacts").
 // Normal, viscous: c_i = w_i c along the contact normal, w_i = F_i / sum F.
 // Tangential: the shear displacement u_i per point (LAMMPS-style history),
-// rotated into the current tangent plane; f_i = -ks_i u_i capped at mu F_n,i;
+// rotated into the current tangent plane (projected only where it stands
+// less than 1e-4 rad out of it, the lost spring energy booked as slip);
+// f_i = -ks_i u_i capped at mu F_n,i;
 // ks_i is fixed when the point is born (ks n^(2/q) / n for a polyhedron
 // contact of n points, ks for a sphere point). A point that is not found
 // again takes its spring energy 1/2 ks_i |u_i|^2 with it, booked as dissipated.
@@ -169,13 +171,24 @@ struct PointMotion {
   const double vn = vrel.dot(n);
   PointState& ps = s.points[i];
   Vec3 u = ps.shear;
-  const double u0sq = u.squaredNorm();
-  if (u0sq > 0) {
-    u -= n * n.dot(u);
-    const double u1sq = u.squaredNorm();
-    u = u1sq > 0 ? Vec3(u * std::sqrt(u0sq / u1sq)) : Vec3::Zero();
-  }
   const double ks = ps.ks;
+  double u0sq = u.squaredNorm();
+  if (u0sq > 0) {
+    // Into the tangent plane. Where u stands more than 1e-4 rad out of it
+    // (the normal turned since the last step), u is rotated (projected, then
+    // rescaled to its length); below, it is projected only, as LAMMPS and
+    // LIGGGHTS do: its length shrinks by less than 5e-9 of itself, and the
+    // spring energy it loses is booked as slip loss (no root, no division).
+    const double un = n.dot(u);
+    u -= n * un;
+    const double u1sq = u.squaredNorm();
+    if (un * un > 1e-8 * u0sq) {
+      u = u1sq > 0 ? Vec3(u * std::sqrt(u0sq / u1sq)) : Vec3::Zero();
+    } else {
+      s.friction_loss += 0.5 * ks * (u0sq - u1sq);
+      u0sq = u1sq;
+    }
+  }
   const Vec3 du = p.dt * (vrel - n * vn);  // tangential displacement of b relative to a this step
   const Vec3 f_old = -ks * u;
   u += du;

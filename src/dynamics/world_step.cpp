@@ -54,7 +54,7 @@ void align_holds(std::vector<PersistentManifold>& holds, std::size_t n, bool on)
 /// Exact rotation of q by the world angular velocity w over h. Below an
 /// angle of 1e-2 rad sin and cos of a/2 come from their series to (a/2)^6
 /// (truncation < (a/2)^8 / 8! < 1e-21: exact to round-off).
-void rotate_world(Quat4& q, const Vec3& w, double h) {
+[[gnu::always_inline]] inline void rotate_world(Quat4& q, const Vec3& w, double h) {
   const double a2 = w.squaredNorm() * h * h;
   if (!(a2 > 0)) return;
   Vec3 e;
@@ -311,9 +311,15 @@ void World::Impl::integrate_first_half(double h) {
             l += 0.5 * h * torque[b];
             p[b] = {0, l[0], l[1], l[2]};
             omega[b] = l / inertia[b][0];
-            rotate_world(q[b], omega[b], h);
-            // a sphere's rotation matrix is never used by the contacts (pose() makes it from q)
-            if (shape_kind[b] != ShapeKind::sphere) rot[b] = rotation_matrix(q[b]);
+            // a sphere's orientation enters no contact: turned only when
+            // asked (WorldSettings::sphere_orientation), and its rotation
+            // matrix never (pose() makes it from q)
+            if (shape_kind[b] != ShapeKind::sphere) {
+              rotate_world(q[b], omega[b], h);
+              rot[b] = rotation_matrix(q[b]);
+            } else if (settings.sphere_orientation) {
+              rotate_world(q[b], omega[b], h);
+            }
           } else {
             kick_conjugate_momentum(q[b], p[b], rot[b].transpose() * torque[b], 0.5 * h);
             no_squish_free_rotation(q[b], p[b], inertia[b], h);

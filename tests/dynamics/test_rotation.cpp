@@ -95,3 +95,46 @@ TEST(Rotation, WorldFreeBodyKeepsAngularMomentum) {
   EXPECT_LT((w.angular_momentum(b) - l0).norm() / l0.norm(), 1e-11);
   EXPECT_LT(std::abs(w.energy().balance) / w.energy().kinetic(), 1e-4);
 }
+
+// A sphere's orientation enters no contact: with WorldSettings::sphere_orientation
+// off (the default) it stays as placed, on it turns by omega t about omega's
+// axis (closed form for a free sphere), and a sphere rolling and sliding over
+// a rough plane moves bitwise alike either way.
+TEST(Rotation, SphereOrientationIsTrackedOnlyWhenAskedAndChangesNothingElse) {
+  const double r = 0.01;
+  const Quat4 q0{std::cos(0.2), std::sin(0.2), 0, 0};  // 0.4 rad about x
+  Quat4 placed{};  // q0 as set_orientation normalised it
+  auto run = [&](bool track, bool on_plane, int steps) {
+    WorldSettings s;
+    s.sphere_orientation = track;
+    s.laws.material.kn = 1e5;
+    s.laws.material.friction = 0.3;
+    s.laws.restitution = 0.5;
+    s.gravity = on_plane ? Vec3(0, 0, -9.81) : Vec3::Zero();
+    s.dt = 1e-5;
+    World w(s);
+    const auto b = w.add_sphere(r, World::sphere_mass(r, 2650), Vec3(0, 0, on_plane ? 0.99 * r : 0));
+    w.set_orientation(b, q0);
+    placed = w.orientation(b);
+    w.set_velocity(b, Vec3(on_plane ? 0.3 : 0, 0, 0));
+    w.set_angular_velocity(b, Vec3(0, 0, 10));
+    if (on_plane) w.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ(), 0.3));
+    w.step(steps);
+    return w;
+  };
+  // free: 10 rad/s about z for 0.1 s turns it by 1 rad after q0
+  const World off = run(false, false, 10000), on = run(true, false, 10000);
+  EXPECT_EQ(off.orientation(0), placed);
+  const Quat4 turn{std::cos(0.5), 0, 0, std::sin(0.5)};
+  const Quat4 expect{turn[0] * q0[0] - turn[3] * q0[3], turn[0] * q0[1] - turn[3] * q0[2],
+                     turn[0] * q0[2] + turn[3] * q0[1], turn[0] * q0[3] + turn[3] * q0[0]};
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(on.orientation(0)[k], expect[k], 1e-12) << k;
+  // rolling and sliding on a rough plane: the same motion, bit for bit
+  const World roll_off = run(false, true, 20000), roll_on = run(true, true, 20000);
+  EXPECT_EQ(roll_off.position(0), roll_on.position(0));
+  EXPECT_EQ(roll_off.velocity(0), roll_on.velocity(0));
+  EXPECT_EQ(roll_off.angular_velocity(0), roll_on.angular_velocity(0));
+  EXPECT_GT(std::abs(roll_on.angular_velocity(0).y()), 1.0);  // it rolls
+  EXPECT_NE(roll_on.orientation(0), placed);
+  EXPECT_EQ(roll_off.orientation(0), placed);
+}

@@ -61,6 +61,13 @@ struct WorldSettings {
   /// Time narrowphase, manifold and laws separately inside the contact loop
   /// (costs two clock reads per pair); otherwise only phase totals are timed.
   bool profile_phases = false;
+  /// Integrate the orientation of spheres. A sphere's orientation enters no
+  /// contact (its angular velocity does, and is always integrated), so it is
+  /// off by default, as in LIGGGHTS and PFC (orientation tracking off): a
+  /// sphere keeps the orientation it was placed with. Clumps and polyhedra
+  /// always turn. Costs about 15 % of a sphere packing's step
+  /// (docs/performance.md).
+  bool sphere_orientation = false;
   BlowUpLimits limits;
   NarrowphaseSettings narrowphase;
   /// Face clipping: faces within 1.1 degrees of the normal, kept to 2.2
