@@ -109,9 +109,18 @@ double World::Impl::skin() const {
 
 bool World::Impl::list_expired() const {
   if (!list_valid) return true;
-  double db = 0, dw = 0;
-  for (std::size_t b = 0; b < x.size(); ++b)
-    db = std::max(db, (x[b] - x_ref[b]).norm() + std::max(0.0, radius[b] - r_ref[b]));
+  // db = max over bodies of |dx| + growth: the roots only for bodies that
+  // grew, the rest by their largest squared displacement (the root is
+  // monotone, so the same db)
+  double db = 0, dw = 0, d2 = 0;
+  for (std::size_t b = 0; b < x.size(); ++b) {
+    const double g = radius[b] - r_ref[b], dx2 = (x[b] - x_ref[b]).squaredNorm();
+    if (g > 0)
+      db = std::max(db, std::sqrt(dx2) + g);
+    else
+      d2 = std::max(d2, dx2);
+  }
+  db = std::max(db, std::sqrt(d2));
   for (std::size_t k = 0; k < walls.size(); ++k) dw = std::max(dw, (walls[k].centre - wall_ref[k]).norm());
   return 2 * db > skin_used || db + dw > skin_used;
 }
@@ -364,12 +373,16 @@ void World::Impl::check_limits() const {
          << " (reduce dt, check stiffness/damping, or raise the limits)";
       throw BlowUpError(os.str(), b, steps);
     };
+    // One finite test for x and the force (a sum is finite only where every
+    // term is, short of an overflow that the exact test below tells apart);
+    // the speeds compared squared, which a NaN fails as well.
+    const double vmax2 = lim.max_speed * lim.max_speed;  // squared: no root unless it fails
+    const double v2 = v[b].squaredNorm(), w2r2 = omega[b].squaredNorm() * radius[b] * radius[b];
+    if (std::isfinite(x[b].sum() + force[b].sum() + v2 + w2r2) && v2 <= vmax2 && w2r2 <= vmax2) continue;
     if (!x[b].allFinite() || !v[b].allFinite() || !omega[b].allFinite() || !force[b].allFinite())
       fail("has a non-finite position, velocity or force");
-    const double vmax2 = lim.max_speed * lim.max_speed;  // squared: no root unless it fails
-    if (v[b].squaredNorm() > vmax2)
-      fail("speed " + std::to_string(v[b].norm()) + " m/s exceeds " + std::to_string(lim.max_speed));
-    if (omega[b].squaredNorm() * radius[b] * radius[b] > vmax2)
+    if (v2 > vmax2) fail("speed " + std::to_string(v[b].norm()) + " m/s exceeds " + std::to_string(lim.max_speed));
+    if (w2r2 > vmax2)
       fail("rotational speed |omega| r = " + std::to_string(omega[b].norm() * radius[b]) + " m/s exceeds " +
            std::to_string(lim.max_speed));
   }
