@@ -228,6 +228,7 @@ void run(benchmark::State& state, bool spheres, ContactLaw law, int threads = 2,
   state.counters["per_cpu_s"] = cpu_s > 0 ? static_cast<double>(state.iterations()) * 20 * n / cpu_s : 0;
   state.counters["threads"] = w.settings().threads;
   state.counters["contacts_per_particle"] = w.coordination_number();
+  state.counters["bytes_per_particle"] = static_cast<double>(w.memory_bytes()) / n;
   state.counters["unbalanced"] = w.unbalanced_force_ratio();
   state.counters["dt_us"] = w.time_step().used * 1e6;
   state.counters["setup_s"] = pk->setup_s;

@@ -156,3 +156,25 @@ TEST_P(ContactRecords, SumToTheAppliedForcesOfEveryBodyAndWall) {
 INSTANTIATE_TEST_SUITE_P(Laws, ContactRecords,
                          ::testing::Values(ContactLaw::point, ContactLaw::manifold, ContactLaw::volume),
                          [](const auto& info) { return to_string(info.param); });
+
+// World::memory_bytes counts the bodies' arrays and the candidate pairs' slots:
+// 64 spheres apart hold at least their ten per-body vectors (240 bytes each),
+// and the same spheres in touching rows hold, on top, a slot (hundreds of
+// bytes) per touching pair.
+TEST(ContactRecords, MemoryBytesCountsBodiesAndTheirPairs) {
+  auto world = [](double pitch) {
+    WorldSettings s;
+    s.dt = 1e-5;
+    World w(s);
+    for (int i = 0; i < 64; ++i)
+      w.add_sphere(0.01, World::sphere_mass(0.01, 2650), Vec3(pitch * (i % 8), pitch * (i / 8), 0));
+    w.step(1);
+    return w;
+  };
+  const World apart = world(0.05), touching = world(0.0199);
+  EXPECT_EQ(apart.contact_count(), 0u);
+  EXPECT_EQ(touching.contact_count(), 112u);  // 8 rows and 8 columns of 7 pairs
+  EXPECT_GE(apart.memory_bytes(), 64u * 240u);
+  EXPECT_LT(apart.memory_bytes(), 64u * 4096u);
+  EXPECT_GE(touching.memory_bytes(), apart.memory_bytes() + 112u * 300u);
+}

@@ -206,6 +206,12 @@ class World {
   /// 2 x (body-body contacts) / (free bodies); a contact is a touching pair.
   double coordination_number() const;
   std::size_t contact_count() const;  ///< touching body-body pairs
+  /// Bytes the World holds for its bodies and candidate pairs: the
+  /// capacities of the per-body arrays (scaled shapes included), the Verlet
+  /// list's pairs and slots, and the held manifolds [bytes]. The shape pool,
+  /// the broadphase and the threads' scratch are not counted (they do not
+  /// grow with the bodies, or only at list rebuilds).
+  std::size_t memory_bytes() const;
   /// Every contact point of the last step (replaces `out`).
   void contacts(std::vector<ContactRecord>& out) const;
   const StepProfile& profile() const;
