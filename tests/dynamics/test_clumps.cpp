@@ -164,10 +164,12 @@ TEST(Clump, FlatDumbbellOnWallIsTwoSpringsInParallel) {
 // sphere_pair, sphere_wall_slot); one-member clumps of the same spheres go
 // through the contact table (spheres_spheres, spheres_wall) and the general
 // law. A member at the clump's centre is the sphere itself, so the two worlds
-// must move alike: five spheres of three sizes, friction, dashpot and local
-// damping, spun and thrown at each other, at a plane and over the edge of a
-// rectangle, for 40,000 steps. Any difference between the two paths' contact
-// points, springs or energy books shows here.
+// must move alike: five spheres of 5-12 mm, spun and dropped into a box of
+// four planes 32 mm apart with a 3 mm step in its floor (a rectangle whose
+// edge they roll over), with friction, dashpot and local damping, for 40,000
+// steps (they pile, touch each other in hundreds of steps and slide). Any
+// difference between the two paths' contact points, springs or energy books
+// shows here.
 TEST(Clump, OneMemberClumpsMoveAsTheSpheresOfTheDirectPath) {
   WorldSettings s;
   s.laws.material.kn = 2e5;
