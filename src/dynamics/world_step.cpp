@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -125,6 +126,13 @@ bool World::Impl::list_expired() const {
   return 2 * db > skin_used || db + dw > skin_used;
 }
 
+/// From this many bodies the Verlet list is found by the Embree BVH
+/// (WorldSettings::pair_search automatic): docs/broadphase.md has sort-and-sweep
+/// at 0.52 ms against 1.76 ms at 1,000 bodies and 19 ms against 5.1 ms at 10,000.
+namespace {
+constexpr std::size_t kBvhBodies = 5000;
+}  // namespace
+
 void World::Impl::rebuild_list() {
   const auto t0 = Clock::now();
   skin_used = skin();
@@ -133,10 +141,17 @@ void World::Impl::rebuild_list() {
   if (n >= 2) {
     // The pair list depends only on the current bounds (a forced rebuild,
     // never a refit), so a copied World rebuilds the same list.
-    if (!broadphase.bp || broadphase.bp->settings().skin != 0.5 * skin_used) {
+    const PairSearch ps = settings.pair_search;
+    const BroadphaseMethod method =
+        ps == PairSearch::bvh || (ps == PairSearch::automatic && n >= kBvhBodies) ? BroadphaseMethod::embree_bvh
+                                                                                  : BroadphaseMethod::sort_and_sweep;
+    const std::string config = "threads=" + std::to_string(std::max(1, settings.threads));
+    if (!broadphase.bp || broadphase.bp->settings().skin != 0.5 * skin_used ||
+        broadphase.bp->settings().method != method || broadphase.bp->settings().embree_config != config) {
       BroadphaseSettings bs;
-      bs.method = BroadphaseMethod::sort_and_sweep;
+      bs.method = method;
       bs.skin = 0.5 * skin_used;
+      bs.embree_config = config;  // Embree's threads: the World's
       broadphase.bp = std::make_unique<Broadphase>(bs);
     }
     broadphase.bp->invalidate();

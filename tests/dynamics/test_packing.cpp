@@ -230,3 +230,42 @@ TEST_P(CutSphereDrop, RestsOnAFaceAndUndampedEnergyBounded) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(Laws, CutSphereDrop, ::testing::Values(ContactLaw::point, ContactLaw::manifold, ContactLaw::volume));
+
+// The Verlet list's two searches (WorldSettings::pair_search) give the same
+// candidate pairs (every pair whose inflated boxes overlap, sorted), so a run
+// is the same bit for bit whichever finds them: 600 polydisperse spheres
+// poured into a box at 5 g, 5,000 steps (tens of list rebuilds), sort-and-sweep
+// on one thread against the Embree BVH on one and on two threads.
+TEST(Packing, PairSearchesGiveTheSameRunBitForBit) {
+  auto run = [](PairSearch search, int threads) {
+    WorldSettings s;
+    s.pair_search = search;
+    s.threads = threads;
+    s.laws.material.kn = 1e5;
+    s.laws.restitution = 0.5;
+    s.laws.local_damping = 0.1;
+    s.gravity = Vec3(0, 0, -49.05);
+    World w(s);
+    Random rng(11);
+    const int side = 10;
+    for (int i = 0; i < 600; ++i) {
+      const double r = 0.003 * std::exp(std::log(2.0) * rng.uniform());
+      const Vec3 x(0.0125 * (i % side) + 0.0005 * rng.uniform(), 0.0125 * ((i / side) % side) + 0.0005 * rng.uniform(),
+                   0.007 + 0.0125 * (i / (side * side)));
+      w.add_sphere(r, World::sphere_mass(r, 2650), x);
+      w.set_velocity(static_cast<std::uint32_t>(i), Vec3(rng.uniform() - 0.5, rng.uniform() - 0.5, -1) * 0.2);
+    }
+    w.add_wall(Wall::plane(Vec3(0, 0, 0), Vec3::UnitZ(), 0.4));
+    w.add_wall(Wall::plane(Vec3(-0.007, 0, 0), Vec3::UnitX()));
+    w.add_wall(Wall::plane(Vec3(0.12, 0, 0), -Vec3::UnitX()));
+    w.add_wall(Wall::plane(Vec3(0, -0.007, 0), Vec3::UnitY()));
+    w.add_wall(Wall::plane(Vec3(0, 0.12, 0), -Vec3::UnitY()));
+    w.step(5000);
+    return w;
+  };
+  const World sweep = run(PairSearch::sort_and_sweep, 1);
+  EXPECT_GT(sweep.contact_count(), 150u);  // piled: 228 touching pairs here
+  EXPECT_GE(sweep.profile().list_rebuilds, 5u);
+  EXPECT_TRUE(same_state(sweep, run(PairSearch::bvh, 1)));
+  EXPECT_TRUE(same_state(sweep, run(PairSearch::bvh, 2)));
+}

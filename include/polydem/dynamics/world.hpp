@@ -43,6 +43,9 @@ struct BlowUpLimits {
   double max_dt_fraction = 1.0;
 };
 
+/// The Verlet list's candidate search (WorldSettings::pair_search).
+enum class PairSearch : std::uint8_t { automatic, sort_and_sweep, bvh };
+
 struct WorldSettings {
   LawSettings laws;
   Vec3 gravity = Vec3::Zero();  ///< [m/s^2]
@@ -68,6 +71,13 @@ struct WorldSettings {
   /// always turn. Costs about 15 % of a sphere packing's step
   /// (docs/performance.md).
   bool sphere_orientation = false;
+  /// How the Verlet list finds its candidate pairs (contact/broadphase.hpp):
+  /// automatic takes sort-and-sweep below 5,000 bodies and the Embree BVH
+  /// from there (sort-and-sweep on one axis grows like N^(5/3): 0.8 s against
+  /// 55 ms per rebuild at 100,000, docs/broadphase.md). Both give every pair
+  /// whose inflated boxes overlap, sorted, so the list, and the run, are the
+  /// same bit for bit whichever finds it.
+  PairSearch pair_search = PairSearch::automatic;
   BlowUpLimits limits;
   NarrowphaseSettings narrowphase;
   /// Face clipping: faces within 1.1 degrees of the normal, kept to 2.2
