@@ -21,28 +21,47 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 bool moves(BodyKind k) { return k == BodyKind::free || k == BodyKind::force_driven; }
 
-/// Merges the old slots into the new sorted pair list in one pass: a pair
+/// Merges the old slots into the new sorted pair list in place: a pair
 /// present in both keeps its cache, points and springs, and its hold when
 /// `holds` is aligned with the slots (it is then aligned with the new ones).
+/// The survivors are first packed to the front in order, then spread to
+/// their places from the back while the new pairs fill the gaps (a new pair
+/// at k leaves more keys than survivors, so k is past every survivor not yet
+/// moved). No fresh vector per rebuild: at 100,000 spheres writing the list
+/// into new pages at every rebuild (page faults, then the copy) was a quarter
+/// of a step.
 void merge_slots(std::vector<PairSlot>& slots, std::vector<PersistentManifold>& holds,
                  const std::vector<BodyPair>& keys) {
   const bool holding = !holds.empty() && holds.size() == slots.size();
-  std::vector<PairSlot> out(keys.size());
-  std::vector<PersistentManifold> out_holds(holding ? keys.size() : 0);
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < keys.size(); ++i) {
-    const BodyPair k = keys[i];
-    while (j < slots.size() && BodyPair{slots[j].a, slots[j].b} < k) ++j;
-    if (j < slots.size() && slots[j].a == k.first && slots[j].b == k.second) {
-      out[i] = slots[j];
-      if (holding) out_holds[i] = holds[j];
+  const auto key = [&slots](std::size_t j) { return BodyPair{slots[j].a, slots[j].b}; };
+  std::size_t live = 0;
+  for (std::size_t j = 0, i = 0; j < slots.size(); ++j) {
+    const BodyPair k = key(j);
+    while (i < keys.size() && keys[i] < k) ++i;
+    if (i == keys.size() || !(keys[i] == k)) continue;
+    if (live != j) {
+      slots[live] = slots[j];
+      if (holding) holds[live] = holds[j];
+    }
+    ++live;
+  }
+  slots.resize(keys.size());
+  if (holding) holds.resize(keys.size());
+  for (std::size_t k = keys.size(); k-- > 0;) {
+    if (live > 0 && key(live - 1) == keys[k]) {
+      --live;
+      if (live != k) {
+        slots[k] = slots[live];
+        if (holding) holds[k] = holds[live];
+      }
     } else {
-      out[i].a = k.first;
-      out[i].b = k.second;
+      slots[k] = PairSlot{};
+      slots[k].a = keys[k].first;
+      slots[k].b = keys[k].second;
+      if (holding) holds[k] = PersistentManifold{};
     }
   }
-  slots.swap(out);
-  holds.swap(out_holds);
+  if (!holding) holds.clear();
 }
 
 /// Keeps `holds` aligned with `slots` while holding is on, empty while off
