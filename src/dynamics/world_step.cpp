@@ -45,6 +45,9 @@ void merge_slots(std::vector<PairSlot>& slots, std::vector<PersistentManifold>& 
     }
     ++live;
   }
+  // a quarter to spare where the list outgrows its memory (a doubling would
+  // leave up to half of a large list's memory unused)
+  if (keys.size() > slots.capacity()) slots.reserve(keys.size() + keys.size() / 4);
   slots.resize(keys.size());
   if (holding) holds.resize(keys.size());
   for (std::size_t k = keys.size(); k-- > 0;) {
