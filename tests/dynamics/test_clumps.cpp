@@ -172,12 +172,10 @@ TEST(Clump, FlatDumbbellOnWallIsTwoSpringsInParallel) {
 // shows here.
 TEST(Clump, OneMemberClumpsMoveAsTheSpheresOfTheDirectPath) {
   WorldSettings s;
-  s.laws.material.kn = 2e5;
-  s.laws.material.friction = 0.4;
-  s.laws.restitution = 0.6;
-  s.laws.local_damping = 0.05;
-  s.gravity = Vec3(0, 0, -9.81);
-  s.dt = 1e-5;
+  s.gravity = Vec3(0, 0, -9.81), s.dt = 1e-5;
+  LawSettings& law = s.laws;
+  law.material.kn = 2e5, law.material.friction = 0.4;
+  law.restitution = 0.6, law.local_damping = 0.05;
   const double rho = 2650;
   const std::vector<double> r = {0.010, 0.007, 0.012, 0.005, 0.009};
   const std::vector<Vec3> x0 = {Vec3(0.004, 0, 0.03), Vec3(0.005, 0.005, 0.055), Vec3(-0.004, -0.004, 0.08),
