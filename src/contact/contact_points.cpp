@@ -141,13 +141,6 @@ void add_sphere_contact(const SphereContact& sc, std::uint64_t feature, ContactP
   out.depth = std::max(out.depth, p.depth);
 }
 
-void add_sphere_pair(const Vec3& ca, double ra, const Vec3& cb, double rb, std::uint64_t feature, ContactPoints& out) {
-  ContactPoint p;
-  if (!sphere_sphere_point(ca, ra, cb, rb, feature, p)) return;
-  out.add_deepest(p);
-  out.depth = std::max(out.depth, p.depth);
-}
-
 /// A side's spheres: its members (clump) or itself.
 std::uint32_t sphere_count(const ContactSide& s) { return s.kind == ShapeKind::clump ? s.member_count : 1; }
 void sphere_at(const ContactSide& s, std::uint32_t k, Vec3& c, double& r) {
@@ -293,8 +286,8 @@ void spheres_spheres(const ContactSide& a, const ContactSide& b, ContactQuery&, 
     near(b, a, nb);
     for (std::uint32_t i = 0; i < na.count; ++i)
       for (std::uint32_t j = 0; j < nb.count; ++j)
-        add_sphere_pair(na.centre[i], na.radius[i], nb.centre[j], nb.radius[j], na.index[i] * 65536u + nb.index[j],
-                        out);
+        add_sphere_contact(sphere_sphere(na.centre[i], na.radius[i], nb.centre[j], nb.radius[j]),
+                           na.index[i] * 65536u + nb.index[j], out);
     return;
   }
   const std::uint32_t na = sphere_count(a), nb = sphere_count(b);
@@ -306,14 +299,14 @@ void spheres_spheres(const ContactSide& a, const ContactSide& b, ContactQuery&, 
       Vec3 cb;
       double rb;
       sphere_at(b, j, cb, rb);
-      add_sphere_pair(ca, ra, cb, rb, i * 65536u + j, out);
+      add_sphere_contact(sphere_sphere(ca, ra, cb, rb), i * 65536u + j, out);
     }
   }
 }
 
 /// Two single spheres: one closed form, no member filter.
 void sphere_sphere_points(const ContactSide& a, const ContactSide& b, ContactQuery&, ContactPoints& out) {
-  add_sphere_pair(*a.centre, a.radius, *b.centre, b.radius, 0, out);
+  add_sphere_contact(sphere_sphere(*a.centre, a.radius, *b.centre, b.radius), 0, out);
 }
 
 using PairFn = void (*)(const ContactSide&, const ContactSide&, ContactQuery&, ContactPoints&);

@@ -540,23 +540,6 @@ std::size_t World::contact_count() const {
   return n;
 }
 
-std::size_t World::memory_bytes() const {
-  const auto& w = *impl_;
-  std::size_t n = 0;
-  const auto add = [&n](const auto& v) { n += v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
-  add(w.kind), add(w.shape_kind), add(w.shape_index), add(w.member_count), add(w.radius0), add(w.scale);
-  add(w.mass0), add(w.inertia0), add(w.isotropic), add(w.x), add(w.v), add(w.q), add(w.p), add(w.rot);
-  add(w.omega), add(w.force), add(w.torque), add(w.contact_force), add(w.applied_force), add(w.applied_torque);
-  add(w.radius), add(w.inv_mass), add(w.inertia), add(w.x_ref), add(w.r_ref), add(w.driven_force_prev);
-  add(w.driven_disp), add(w.pairs), add(w.slots), add(w.wall_slots), add(w.slot_holds), add(w.wall_slot_holds);
-  add(w.scaled_shapes);
-  for (const ConvexShape& s : w.scaled_shapes) {
-    add(s.vertices), add(s.face_offsets), add(s.face_vertices), add(s.face_planes), add(s.adjacency_offsets);
-    add(s.adjacency), add(s.normal_radius), add(s.normal_soa);
-  }
-  return n;
-}
-
 double World::coordination_number() const {
   std::size_t nf = 0;
   for (auto k : impl_->kind) nf += k == BodyKind::free || k == BodyKind::force_driven;

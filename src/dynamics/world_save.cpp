@@ -49,6 +49,17 @@ struct Reader {
   }
 };
 
+/// Sums the capacities of the arrays state_io and shape_io visit (World::memory_bytes).
+struct Counter {
+  std::size_t bytes = 0;
+  template <class T>
+  void pod(const T&) {}
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    bytes += v.capacity() * sizeof(T);
+  }
+};
+
 template <class IO, class S>
 void shape_io(IO& io, S& s) {
   io.vec(s.vertices);
@@ -128,6 +139,18 @@ std::uint64_t layout_code() {
 
 }  // namespace
 
+
+std::size_t World::memory_bytes() const {
+  const Impl& w = *impl_;
+  Counter c;
+  state_io(c, w);
+  c.bytes += w.scaled_shapes.capacity() * sizeof(ConvexShape);
+  for (const auto& s : w.scaled_shapes) {
+    shape_io(c, s);
+    c.vec(s.normal_radius), c.vec(s.normal_soa);  // derived, not saved
+  }
+  return c.bytes;
+}
 
 std::vector<std::byte> World::save() const {
   Writer wr;

@@ -360,12 +360,9 @@ void World::Impl::integrate_first_half(double h) {
             // a sphere's orientation enters no contact: turned only when
             // asked (WorldSettings::sphere_orientation), and its rotation
             // matrix never (pose() makes it from q)
-            if (shape_kind[b] != ShapeKind::sphere) {
-              rotate_world(q[b], omega[b], h);
-              rot[b] = rotation_matrix(q[b]);
-            } else if (settings.sphere_orientation) {
-              rotate_world(q[b], omega[b], h);
-            }
+            const bool sphere = shape_kind[b] == ShapeKind::sphere;
+            if (!sphere || settings.sphere_orientation) rotate_world(q[b], omega[b], h);
+            if (!sphere) rot[b] = rotation_matrix(q[b]);
           } else {
             kick_conjugate_momentum(q[b], p[b], rot[b].transpose() * torque[b], 0.5 * h);
             no_squish_free_rotation(q[b], p[b], inertia[b], h);

@@ -68,7 +68,7 @@ struct WorldSettings {
   /// contact (its angular velocity does, and is always integrated), so it is
   /// off by default, as in LIGGGHTS and PFC (orientation tracking off): a
   /// sphere keeps the orientation it was placed with. Clumps and polyhedra
-  /// always turn. Costs about 15 % of a sphere packing's step
+  /// always turn. Costs about 13 % of a sphere packing's step
   /// (docs/performance.md).
   bool sphere_orientation = false;
   /// How the Verlet list finds its candidate pairs (contact/broadphase.hpp):
@@ -216,11 +216,11 @@ class World {
   /// 2 x (body-body contacts) / (free bodies); a contact is a touching pair.
   double coordination_number() const;
   std::size_t contact_count() const;  ///< touching body-body pairs
-  /// Bytes the World holds for its bodies and candidate pairs: the
-  /// capacities of the per-body arrays (scaled shapes included), the Verlet
-  /// list's pairs and slots, and the held manifolds [bytes]. The shape pool,
-  /// the broadphase and the threads' scratch are not counted (they do not
-  /// grow with the bodies, or only at list rebuilds).
+  /// Bytes the World holds in the arrays of its saved state (World::save:
+  /// bodies, walls, the Verlet list's pairs and slots, held manifolds, the
+  /// per-shape data) and its scaled shapes, by their capacities [bytes]. The
+  /// shape pool's geometry, the broadphase and the threads' scratch are not
+  /// counted (they do not grow with the bodies, or only at list rebuilds).
   std::size_t memory_bytes() const;
   /// Every contact point of the last step (replaces `out`).
   void contacts(std::vector<ContactRecord>& out) const;
